@@ -1,0 +1,11 @@
+add_executable(rheoshape-cli cli_main.cpp)
+target_link_libraries(rheoshape-cli PRIVATE rheoshape_core)
+rheoshape_warnings(rheoshape-cli)
+install(TARGETS rheoshape-cli RUNTIME DESTINATION bin)
+
+if(RHEOSHAPE_GUI)
+  add_executable(rheoshape gui_main.cpp)
+  target_link_libraries(rheoshape PRIVATE rheoshape_ui)
+  rheoshape_warnings(rheoshape)
+  install(TARGETS rheoshape RUNTIME DESTINATION bin)
+endif()

@@ -1,0 +1,10 @@
+# The engine: no Qt here. The target sees only Eigen, NLopt, Box2D, SUNDIALS and nlohmann/json.
+file(GLOB RHEO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rheoshape_core STATIC ${RHEO_CORE_SOURCES})
+target_include_directories(rheoshape_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(rheoshape_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt_cxx box2d::box2d
+          SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
+rheoshape_warnings(rheoshape_core)

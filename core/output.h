@@ -1,0 +1,22 @@
+#pragma once
+// The result files a run writes (the CLI's and the GUI's export share them): timeseries.csv,
+// forces.csv, shapes.csv and summary.json. Every write is atomic.
+#include "core/simulation.h"
+
+#include <string>
+
+namespace rheo {
+
+struct RunInfo {
+  std::string scenarioName;  // as in summary.json "scenario"
+  double wallSeconds = 0.0;  // s, wall time of the run
+};
+
+std::string timeseriesCsv(const Simulation& sim);
+std::string forcesCsv(const Simulation& sim);
+std::string shapesCsv(const Simulation& sim);
+std::string summaryJson(const Simulation& sim, const RunInfo& info);
+/// Writes the four files into dir (created if missing). Throws std::runtime_error.
+void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::string& dir);
+
+}  // namespace rheo

@@ -1,0 +1,119 @@
+#pragma once
+// A scenario: everything needed to set up one run, as stored in a versioned JSON file
+// (docs/scenario-format.md). In-class defaults are the paper's values (Section 5), so a
+// default-constructed Scenario is the paper's Set 1 circle-to-ellipse task with 36 actuators.
+#include "core/arm.h"
+#include "core/material.h"
+#include "core/planner.h"
+#include "core/shape.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rheo {
+
+inline constexpr int kScenarioFormatVersion = 1;
+
+enum class ScenarioType { Shaping, PickAndPlace };
+
+/// How the object's mass points are laid out inside its initial shape.
+struct MeshSpec {
+  /// Nodes on the boundary, equidistant in arc length. 72 puts 12, 18, 24 and 36 equidistant
+  /// actuation points on nodes.
+  int boundaryNodes = 72;
+  /// Interior rings (scaled copies of the boundary, innermost first), node count of each; a
+  /// centre node is always added. Paper default 1 + 6 + 12 + 18 + 36 + 72 = 145 nodes.
+  std::vector<int> ringNodes = {6, 12, 18, 36};
+  /// If not empty: a JSON mesh file {"nodes", "elements", "boundary"} used instead (relative
+  /// paths are taken from the scenario file's folder).
+  std::string file;
+};
+
+/// The manipulators: one 2-link arm per actuation point, its tip rigidly attached to a boundary node.
+struct ActuatorSpec {
+  int count = 36;                 // number of actuation points = manipulators
+  double firstAngleDeg = 0.0;     // deg, polar angle (about the centroid) of the first point
+  std::vector<int> nodes;         // optional: explicit boundary-node indices (overrides count/angle)
+  ArmParameters arm;              // every arm's links
+  double baseRadius = 0.12;       // m, bases on this circle about the centroid, radially outside
+  std::vector<Vec2> bases;        // optional: explicit base positions, m, one per actuator
+  int elbowSign = +1;             // elbow branch of every arm (+1 or -1)
+};
+
+/// The robust outer loop of the appendix (eq. 21-36). Per contact, independent of the others.
+struct RobustSpec {
+  bool enabled = false;
+  double qPosition = 500.0;       // 1/s^2, Q_s weight on the position error (same scale as Kp)
+  double qVelocity = 1.0;         // dimensionless, Q_s weight on the velocity error
+  double lambda = 1e-4;           // m/s^3 (units of rho^2 B^T P e), smoothing of eq. 33, > 0
+  double massUncertainty = 0.3;   // relative bound on the node mass error, < 1
+  double tensionUncertainty = 1.0;  // relative bound on each element's tension error
+};
+
+struct ControllerSpec {
+  double kp = 500.0;              // 1/s^2, position gain, Kp = kp I
+  double kd = 50.0;               // 1/s, velocity gain, Kd = kd I
+  RobustSpec robust;
+};
+
+struct IntegratorSpec {
+  double tEnd = 60.0;             // s, end of the run
+  double samplePeriod = 0.01;     // s, recording period of the time series
+  double framePeriod = 0.05;      // s, recording period of whole-mesh frames (replay)
+  double relTol = 1e-6;           // relative tolerance of the adaptive BDF integrator
+  double absTolPosition = 1e-9;   // m, absolute tolerance on positions (velocities: this per second)
+  double maxStep = 0.5;           // s, largest step the integrator may take
+};
+
+/// Three-finger gripper pick-and-place (paper Set 2); filled only for ScenarioType::PickAndPlace.
+struct GripperSpec {
+  double frictionCoefficient = 1.6;  // mu between fingertip and dough
+  double gripForce = 1.78;           // N per finger, f_n = M g / (3 mu)
+  double gravity = 9.81;             // m/s^2, normal to the plane
+  double fingertipRadius = 0.008;    // m
+  bool shapeControl = false;         // servo the contacts to the original shape during transport
+  Vec2 pickPosition = Vec2(0.0, 0.0);     // m
+  Vec2 placePosition = Vec2(0.3, 0.0);    // m
+  double duration = 10.0;            // s
+};
+
+struct Scenario {
+  std::string name = "Circle to ellipse, 36 actuators";
+  ScenarioType type = ScenarioType::Shaping;
+  ShapeSpec initialShape = paperCircle();
+  MeshSpec mesh;
+  Material plant;                 // the TRUE parameters, integrated by the plant
+  Material model;                 // what the controller believes (Task 2: differs from plant)
+  ShapeSpec target = paperEllipse();
+  ActuatorSpec actuators;
+  ControllerSpec controller;
+  PlannerOptions planner;
+  IntegratorSpec integrator;
+  GripperSpec gripper;
+};
+
+/// A scenario that cannot be used. field() is the JSON path of the culprit, e.g. "material.plant.k1_N_per_m".
+class ScenarioError : public std::runtime_error {
+public:
+  ScenarioError(std::string field, const std::string& message)
+      : std::runtime_error(field.empty() ? message : field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+private:
+  std::string field_;
+};
+
+/// Parses and checks a scenario document. baseDir resolves relative file names. Throws ScenarioError.
+Scenario parseScenario(const std::string& jsonText, const std::string& baseDir = ".");
+/// Reads and parses a scenario file. Throws ScenarioError (field "file" when it cannot be read).
+Scenario loadScenario(const std::string& path);
+/// Writes the scenario as JSON text (every field, so the file documents itself).
+std::string scenarioToJson(const Scenario& scenario);
+/// Writes atomically (temporary file in the same folder, then rename). Throws std::runtime_error.
+void saveScenario(const Scenario& scenario, const std::string& path);
+
+/// Writes text to path atomically: the old file stays intact if anything fails. Throws std::runtime_error.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace rheo

@@ -1,0 +1,8 @@
+# The Qt Widgets front end (issue 3). Owned by the UI work; links rheoshape_core.
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+file(GLOB RHEO_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+add_library(rheoshape_ui STATIC ${RHEO_UI_SOURCES})
+target_include_directories(rheoshape_ui PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(rheoshape_ui PUBLIC rheoshape_core Qt6::Widgets Qt6::Charts Qt6::Svg Qt6::SvgWidgets)
+rheoshape_warnings(rheoshape_ui)
