@@ -29,7 +29,7 @@ public:
 
   const ArmParameters& params() const { return params_; }
   const Vec2& base() const { return base_; }
-  /// +1: elbow to the left of the base-to-tip line (q2 > 0), -1: to the right.
+  /// +1: q2 >= 0 (elbow on the clockwise side of the base-to-tip line), -1: q2 <= 0.
   int elbowSign() const { return elbowSign_; }
 
   Vec2 endEffector(const Vec2& q) const;             // m

@@ -34,7 +34,7 @@ struct MeshSpec {
 struct ActuatorSpec {
   int count = 36;                 // number of actuation points = manipulators
   double firstAngleDeg = 0.0;     // deg, polar angle (about the centroid) of the first point
-  std::vector<int> nodes;         // optional: explicit boundary-node indices (overrides count/angle)
+  std::vector<int> nodes;         // optional: positions in Mesh::boundary (0 = the node at sigma = 0), overrides count/angle
   ArmParameters arm;              // every arm's links
   double baseRadius = 0.12;       // m, bases on this circle about the centroid, radially outside
   std::vector<Vec2> bases;        // optional: explicit base positions, m, one per actuator

@@ -42,11 +42,15 @@ struct Snapshot {
 
 class SimulationEngine;  // the integrator and dynamics, core/simulation.cpp
 
+/// Run: every problem throws. Preview (editors): an unreachable target is only marked
+/// (Contact::reachable = false) so it can be drawn, and advanceTo() refuses to run.
+enum class SetupMode { Run, Preview };
+
 class Simulation {
 public:
   /// Builds mesh, arms and plan. Throws ScenarioError naming the field (or the arm) at fault:
   /// unmeshable shape, actuator count larger than the boundary, unreachable target, singular arm.
-  explicit Simulation(const Scenario& scenario);
+  explicit Simulation(const Scenario& scenario, SetupMode mode = SetupMode::Run);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -69,6 +73,11 @@ public:
   /// Advances to min(t, tEnd), recording samples and frames on the way. Returns the status.
   /// A non-finite or exploding state stops the run with Diverged; what was recorded is kept.
   RunStatus advanceTo(double t);
+  /// Asks a running advanceTo() (on another thread) to return at its next sample; safe from any thread.
+  void requestStop();
+  /// Integrator statistics: right-hand-side and Jacobian evaluations so far.
+  long rhsEvaluations() const;
+  long jacobianEvaluations() const;
   /// Runs to the scenario's end time.
   RunStatus run() { return advanceTo(scenario().integrator.tEnd); }
 

@@ -1,2 +1,79 @@
-# Packaging (issue 5) goes here: cpack -G DEB, desktop entry, icon, metainfo, MIME type, man pages.
+# Packaging (issue 5): the Debian package `cmake --build B --target package` makes (CPack, DEB generator),
+# and the files a Linux desktop needs to list RheoShape, show its icon, open scenario files with it on a
+# double-click and describe it in a software centre. The version comes from project(VERSION) at the top
+# level and nowhere else: the package, the metainfo release and the man pages all read PROJECT_VERSION.
+include(GNUInstallDirs)
+
+# One reverse-DNS id names the .desktop file, the icon, the metainfo and the MIME definition: AppStream
+# and the desktops match these files to each other by that id.
+set(RHEOSHAPE_APP_ID org.rheoshape.RheoShape)
+# SOURCE_DATE_EPOCH, when set, makes this reproducible; a release sets the date explicitly.
+string(TIMESTAMP rheoshape_build_date "%Y-%m-%d" UTC)
+set(RHEOSHAPE_RELEASE_DATE "${rheoshape_build_date}" CACHE STRING
+    "Date of this release, YYYY-MM-DD (AppStream metainfo and man pages)")
+set(RHEOSHAPE_MAINTAINER "RheoShape maintainers <maintainers@users.noreply.rheoshape.example>"
+    CACHE STRING "Maintainer field of the Debian package")
+
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios/ DESTINATION share/rheoshape/scenarios)
+
+# --- Desktop integration ---------------------------------------------------------------------------------
+install(FILES ${RHEOSHAPE_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/rheoshape.svg
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps RENAME ${RHEOSHAPE_APP_ID}.svg)
+# The MIME type application/x-rheoshape-scenario: by file name (*.rheoshape.json) and, for any other JSON
+# file, by its "format": "rheoshape-scenario" member. dpkg triggers of shared-mime-info and
+# desktop-file-utils rebuild their caches, so the package needs no maintainer scripts.
+install(FILES ${RHEOSHAPE_APP_ID}.mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages
+        RENAME ${RHEOSHAPE_APP_ID}.xml)
+configure_file(${RHEOSHAPE_APP_ID}.metainfo.xml.in ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml
+               @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+
+# --- Man pages: roff sources with the version filled in, gzipped as Debian policy wants ------------------
+find_program(RHEOSHAPE_GZIP gzip REQUIRED)
+set(rheoshape_man_pages)
+foreach(page rheoshape.1 rheoshape-cli.1)
+  configure_file(${page}.in ${CMAKE_CURRENT_BINARY_DIR}/${page} @ONLY)
+  # -n leaves the name and time stamp out of the header, so the package is reproducible.
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${page}.gz
+                     COMMAND ${RHEOSHAPE_GZIP} -9 -n -k -f ${page}
+                     DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/${page}
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     COMMENT "Compressing man page ${page}" VERBATIM)
+  list(APPEND rheoshape_man_pages ${CMAKE_CURRENT_BINARY_DIR}/${page}.gz)
+endforeach()
+add_custom_target(rheoshape_man_pages ALL DEPENDS ${rheoshape_man_pages})
+install(FILES ${rheoshape_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+
+# --- CPack: the Debian package -------------------------------------------------------------------------
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME rheoshape)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_VENDOR "RheoShape")
+set(CPACK_PACKAGE_CONTACT "${RHEOSHAPE_MAINTAINER}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "shape control of dough-like objects by several robot arms")
+set(CPACK_PACKAGE_DESCRIPTION
+    "RheoShape simulates a rheological (dough-like) object, a mesh of mass points joined by three-element
+rheological elements, shaped by several planar two-link manipulators under computed-torque or robust
+control, and reproduces the simulations of the shape-control paper it is built on. The package has the
+desktop application (rheoshape), the headless runner (rheoshape-cli) that writes CSV and JSON results,
+and the paper's example scenarios.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # rheoshape_<version>_<arch>.deb
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${RHEOSHAPE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# dpkg-shlibdeps finds every library the executables link (Qt, SUNDIALS, NLopt, ...). What is loaded at
+# run time it cannot see: Qt's platform plugins, and the fonts without which text renders as empty boxes
+# (shared/notes/toolchain.md, pitfalls 6 and 10). CPack appends the detected list to these.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, fonts-dejavu-core")
+# Only what makes the desktop integration take effect (their dpkg triggers update the caches).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "shared-mime-info, desktop-file-utils, hicolor-icon-theme")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+# `make package_source` must never sweep build trees or the repository's history into a tarball.
+set(CPACK_SOURCE_GENERATOR TXZ)
+set(CPACK_SOURCE_IGNORE_FILES "/\\.git/" "/build/" "/out/" "/fuzz/corpus/")
+include(CPack)

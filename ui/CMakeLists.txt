@@ -5,4 +5,9 @@ file(GLOB RHEO_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${
 add_library(rheoshape_ui STATIC ${RHEO_UI_SOURCES})
 target_include_directories(rheoshape_ui PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rheoshape_ui PUBLIC rheoshape_core Qt6::Widgets Qt6::Charts Qt6::Svg Qt6::SvgWidgets)
+# The last place the Examples menu looks for the bundled scenarios: the source tree (a build that
+# was not installed). Before it: $RHEOSHAPE_SCENARIO_DIR, then <exe>/../share/rheoshape/scenarios.
+target_compile_definitions(rheoshape_ui PRIVATE
+  RHEOSHAPE_SOURCE_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/resources/scenarios"
+  QT_NO_CAST_FROM_BYTEARRAY QT_NO_URL_CAST_FROM_STRING QT_NO_NARROWING_CONVERSIONS_IN_CONNECT)
 rheoshape_warnings(rheoshape_ui)

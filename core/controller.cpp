@@ -1,0 +1,57 @@
+#include "core/controller.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+
+namespace rheo {
+
+LyapunovBlock solveLyapunovBlock(double kp, double kd, double qPosition, double qVelocity) {
+  // Entries of (A-BK)^T P + P (A-BK) = -Q with A-BK = [[0,1],[-kp,-kd]], solved in closed form:
+  //   (1,1): -2 kp p12 = -q_p;   (2,2): 2 (p12 - kd p22) = -q_v;   (1,2): p11 - kp p22 - kd p12 = 0.
+  LyapunovBlock P;
+  P.p12 = qPosition / (2.0 * kp);
+  P.p22 = (P.p12 + 0.5 * qVelocity) / kd;
+  P.p11 = kp * P.p22 + kd * P.p12;
+  return P;
+}
+
+RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double lambda) {
+  RobustCorrection r;
+  const double norm = w.norm();
+  const double denom = rho * norm + lambda;  // >= lambda > 0
+  const double g = rho * rho / denom;
+  r.dv = -g * w;
+  // d/dw [g(|w|) w] = g I + w (dg/d|w|) w^T / |w|, dg/d|w| = -rho^3 / denom^2.
+  r.dDv_dw = -g * Eigen::Matrix2d::Identity();
+  if (norm > 0.0) r.dDv_dw += (rho * rho * rho / (denom * denom * norm)) * (w * w.transpose());
+  return r;
+}
+
+Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
+                               const Eigen::Vector2d& aRef, double modelNodeMass,
+                               const Eigen::Vector2d& modelInternalForce) {
+  const Eigen::Matrix2d J = arm.jacobian(q);
+  const Eigen::Vector2d qddRef = J.partialPivLu().solve(aRef - arm.jacobianDot(q, qd) * qd);
+  const Eigen::Vector2d nodeForce = modelNodeMass * aRef - modelInternalForce;  // what the held node needs
+  return arm.massMatrix(q) * qddRef + arm.coriolis(q, qd) * qd + J.transpose() * nodeForce;
+}
+
+Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
+                                     const Eigen::Vector2d& tau, double nodeMass,
+                                     const Eigen::Vector2d& internalForce) {
+  // (M + m J^T J) qdd + C qd + m J^T Jdot qd = tau + J^T F_int, then pdd = J qdd + Jdot qd.
+  const Eigen::Matrix2d J = arm.jacobian(q);
+  const Eigen::Vector2d jdotQd = arm.jacobianDot(q, qd) * qd;
+  const Eigen::Matrix2d M = arm.massMatrix(q) + nodeMass * J.transpose() * J;
+  const Eigen::Vector2d rhs = tau - arm.coriolis(q, qd) * qd - nodeMass * J.transpose() * jdotQd +
+                              J.transpose() * internalForce;
+  return J * M.llt().solve(rhs) + jdotQd;
+}
+
+Eigen::Matrix2d cartesianInertia(const TwoLinkArm& arm, const Eigen::Vector2d& q) {
+  const Eigen::Matrix2d Jinv = arm.jacobian(q).inverse();
+  return Jinv.transpose() * arm.massMatrix(q) * Jinv;
+}
+
+}  // namespace rheo

@@ -1,0 +1,350 @@
+#include "core/coupled_dynamics.h"
+
+#include "core/controller.h"
+#include "core/element.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace rheo {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+
+Vec2 at(const double* a, int node) { return Vec2(a[2 * node], a[2 * node + 1]); }
+
+// Direction of element e as seen from node n: +1 when n is its first node (force +T e on n).
+int sideOf(const std::array<int, 2>& element, int node) { return element[0] == node ? +1 : -1; }
+
+}  // namespace
+
+CoupledDynamics::CoupledDynamics(DynamicsModel model) : m_(std::move(model)) {
+  N_ = m_.mesh.nodeCount();
+  NE_ = m_.mesh.elementCount();
+  heldOfNode_.assign(N_, -1);
+  for (size_t c = 0; c < m_.held.size(); ++c) {
+    HeldNode& h = m_.held[c];
+    heldOfNode_[h.node] = static_cast<int>(c);
+    h.elements.clear();
+    for (int e = 0; e < NE_; ++e)
+      if (m_.mesh.elements[e][0] == h.node || m_.mesh.elements[e][1] == h.node) h.elements.push_back(e);
+  }
+  observerOfElement_.assign(NE_, -1);
+  if (m_.hasObserver()) {
+    for (const HeldNode& h : m_.held)
+      for (int e : h.elements)
+        if (observerOfElement_[e] < 0) {
+          observerOfElement_[e] = static_cast<int>(observedElement_.size());
+          observedElement_.push_back(e);
+        }
+  }
+  NO_ = static_cast<int>(observedElement_.size());
+  size_ = 4 * N_ + NE_ + NO_;
+  const LyapunovBlock P = solveLyapunovBlock(m_.kp, m_.kd, m_.robust.qPosition, m_.robust.qVelocity);
+  p12_ = P.p12;
+  p22_ = P.p22;
+  force_.assign(2 * N_, 0.0);
+}
+
+Eigen::VectorXd CoupledDynamics::restState() const {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(size_);
+  for (int n = 0; n < N_; ++n) y.segment<2>(2 * n) = m_.mesh.nodes[n];
+  return y;
+}
+
+std::vector<double> CoupledDynamics::tensions(const double* y) const {
+  std::vector<double> T(NE_);
+  for (int e = 0; e < NE_; ++e) {
+    const auto [i, j] = m_.mesh.elements[e];
+    const auto k = elementKinematics(at(y, i), at(y, j), at(y + 2 * N_, i), at(y + 2 * N_, j));
+    T[e] = elementTension(m_.plant, k.rate, y[4 * N_ + e]);
+  }
+  return T;
+}
+
+double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart, const Vec2& p, const Vec2& pd) const {
+  const Vec2 e = p - m_.held[c].target;
+  const Vec2& edot = pd;
+  // rho of eq. 36 from bounds the controller can evaluate with its model alone:
+  //   delta2 = |(Lambda + m)^-1 (m_hat - m)| <= eps_m m_hat / (lambda_min(Lambda) + (1 - eps_m) m_hat)
+  //   delta1 = delta2 |[Kp Kd]|
+  //   delta3 = |(Lambda + m)^-1 dF_int| <= eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same denominator)
+  const RobustSpec& r = m_.robust;
+  const double mh = m_.model.nodeMass;
+  const double lambdaMin = Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  const double denom = lambdaMin + (1.0 - r.massUncertainty) * mh;
+  const double delta2 = r.massUncertainty * mh / denom;
+  const double delta1 = delta2 * std::hypot(m_.kp, m_.kd);
+  double tensionBound = 0.0;
+  const double* s = y + 4 * N_;
+  const double* sh = y + 4 * N_ + NE_;
+  const int held = m_.held[c].node;
+  for (int el : m_.held[c].elements) {
+    const auto [i, j] = m_.mesh.elements[el];
+    const auto k = elementKinematics(i == held ? p : at(y, i), j == held ? p : at(y, j),
+                                     i == held ? pd : at(y + 2 * N_, i), j == held ? pd : at(y + 2 * N_, j));
+    const double sHat = NO_ > 0 ? sh[observerOfElement_[el]] : s[el];
+    tensionBound += std::abs(m_.model.viscous() * k.rate) + std::abs(m_.model.elastic() * sHat);
+  }
+  const double delta3 = r.tensionUncertainty * tensionBound / denom;
+  const double errorNorm = std::sqrt(e.squaredNorm() + edot.squaredNorm());
+  return (delta1 * errorNorm + delta3) / (1.0 - delta2);
+}
+
+int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReading>* readings) const {
+  const double* x = y;
+  const double* v = y + 2 * N_;
+  const double* s = y + 4 * N_;
+  const double* sh = y + 4 * N_ + NE_;
+  double* vdot = ydot + 2 * N_;
+  double* sdot = ydot + 4 * N_;
+  double* shdot = ydot + 4 * N_ + NE_;
+
+  std::fill(force_.begin(), force_.end(), 0.0);
+  for (int e = 0; e < NE_; ++e) {
+    const auto [i, j] = m_.mesh.elements[e];
+    const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
+    if (!(k.length > 0.0) || !std::isfinite(k.rate)) return -1;  // collapsed or non-finite: unrecoverable
+    const double T = elementTension(m_.plant, k.rate, s[e]);
+    sdot[e] = elementStretchRate(m_.plant, k.rate, s[e]);
+    force_[2 * i] += T * k.e.x();
+    force_[2 * i + 1] += T * k.e.y();
+    force_[2 * j] -= T * k.e.x();
+    force_[2 * j + 1] -= T * k.e.y();
+  }
+  for (int o = 0; o < NO_; ++o) {
+    const auto [i, j] = m_.mesh.elements[observedElement_[o]];
+    const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
+    shdot[o] = elementStretchRate(m_.model, k.rate, sh[o]);
+  }
+  for (int n = 0; n < 2 * N_; ++n) ydot[n] = v[n];
+  const double invMass = 1.0 / m_.plant.nodeMass;
+  for (int n = 0; n < N_; ++n) {
+    if (heldOfNode_[n] >= 0) continue;
+    vdot[2 * n] = force_[2 * n] * invMass;
+    vdot[2 * n + 1] = force_[2 * n + 1] * invMass;
+  }
+  if (readings) readings->resize(m_.held.size());
+
+  for (size_t c = 0; c < m_.held.size(); ++c) {
+    const int node = m_.held[c].node;
+    Vec2 pdd;
+    if (!heldAcceleration(y, static_cast<int>(c), at(x, node), at(v, node), &pdd,
+                          readings ? &(*readings)[c] : nullptr)) {
+      lastFailedContact_ = static_cast<int>(c);
+      return 1;
+    }
+    vdot[2 * node] = pdd.x();
+    vdot[2 * node + 1] = pdd.y();
+  }
+  return 0;
+}
+
+bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, const Vec2& pd, Vec2* pdd,
+                                       ContactReading* reading) const {
+  const double* x = y;
+  const double* v = y + 2 * N_;
+  const double* s = y + 4 * N_;
+  const double* sh = y + 4 * N_ + NE_;
+  const HeldNode& h = m_.held[c];
+  const TwoLinkArm& arm = m_.arms[c];
+  const auto q = arm.inverseKinematics(p);
+  const Mat2 J = q ? arm.jacobian(*q) : Mat2::Zero();
+  if (!q || std::abs(J.determinant()) < 1e-12) return false;
+  const Vec2 qd = J.partialPivLu().solve(pd);
+
+  // The model's internal force on the held node, and the plant-minus-model mismatch formed element
+  // by element: with an exact model the mismatch is exactly zero, not a difference of two sums.
+  Vec2 modelForce = Vec2::Zero();
+  Vec2 mismatch = Vec2::Zero();
+  for (int el : h.elements) {
+    const auto& pair = m_.mesh.elements[el];
+    const bool first = pair[0] == h.node;
+    const Vec2 zi = first ? p : at(x, pair[0]), zj = first ? at(x, pair[1]) : p;
+    const Vec2 vi = first ? pd : at(v, pair[0]), vj = first ? at(v, pair[1]) : pd;
+    const auto k = elementKinematics(zi, zj, vi, vj);
+    const double sHat = NO_ > 0 ? sh[observerOfElement_[el]] : s[el];
+    const double Tmodel = elementTension(m_.model, k.rate, sHat);
+    const double Tplant = elementTension(m_.plant, k.rate, s[el]);
+    const double side = first ? 1.0 : -1.0;
+    modelForce += side * Tmodel * k.e;
+    mismatch += side * (Tplant - Tmodel) * k.e;
+  }
+
+  const Vec2 err = p - h.target;
+  Vec2 aRef = -m_.kp * err - m_.kd * pd;  // pdd_d = pd_d = 0: the targets are fixed
+  Vec2 dv = Vec2::Zero();
+  if (m_.robust.enabled) {
+    const Mat2 lambdaCart = cartesianInertia(arm, *q);
+    const double rho = rhoBound(y, c, lambdaCart, p, pd);
+    dv = robustCorrection(p12_ * err + p22_ * pd, rho, m_.robust.lambda).dv;
+    aRef += dv;
+  }
+  // tau = tau0 - J^T F_hat; the plant adds J^T F = J^T (F_hat + mismatch).
+  const Vec2 tau0 = computedTorque(arm, *q, qd, aRef, m_.model.nodeMass, Vec2::Zero());
+  *pdd = heldNodeAcceleration(arm, *q, qd, tau0, m_.plant.nodeMass, mismatch);
+  if (reading) {
+    reading->position = p;
+    reading->force = m_.plant.nodeMass * *pdd - (modelForce + mismatch);
+    reading->q = *q;
+    reading->qd = qd;
+    reading->torque = tau0 - J.transpose() * modelForce;
+    reading->robust = dv;
+  }
+  return true;
+}
+
+int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
+  const double* x = y;
+  const double* v = y + 2 * N_;
+  const double* s = y + 4 * N_;
+  const double* sh = y + 4 * N_ + NE_;
+  const int vo = 2 * N_, so = 4 * N_, oo = 4 * N_ + NE_;
+  std::vector<Eigen::Triplet<double, std::int64_t>> t;
+  t.reserve(static_cast<size_t>(2 * N_ + 50 * NE_ + 20 * NO_));
+  auto block = [&t](int row, int col, const Mat2& B) {
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) t.emplace_back(row + a, col + b, B(a, b));
+  };
+  auto column = [&t](int row, int col, const Vec2& b) {
+    t.emplace_back(row, col, b.x());
+    t.emplace_back(row + 1, col, b.y());
+  };
+  auto rowVec = [&t](int row, int col, const Eigen::RowVector2d& r) {
+    t.emplace_back(row, col, r.x());
+    t.emplace_back(row, col + 1, r.y());
+  };
+
+  for (int n = 0; n < 2 * N_; ++n) t.emplace_back(n, vo + n, 1.0);  // xdot = v
+
+  const double invMass = 1.0 / m_.plant.nodeMass;
+  for (int e = 0; e < NE_; ++e) {
+    const auto [i, j] = m_.mesh.elements[e];
+    const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
+    const ElementJacobian je = elementJacobian(m_.plant, k, s[e]);
+    rowVec(so + e, 2 * i, -je.dS_dd);
+    rowVec(so + e, 2 * j, je.dS_dd);
+    rowVec(so + e, vo + 2 * i, -je.dS_dw);
+    rowVec(so + e, vo + 2 * j, je.dS_dw);
+    t.emplace_back(so + e, so + e, je.dS_ds);
+    for (int side = 0; side < 2; ++side) {
+      const int n = side == 0 ? i : j;
+      if (heldOfNode_[n] >= 0) continue;  // held nodes' rows are written below
+      const double sign = (side == 0 ? 1.0 : -1.0) * invMass;
+      const int row = vo + 2 * n;
+      block(row, 2 * j, sign * je.dF_dd);
+      block(row, 2 * i, -sign * je.dF_dd);
+      block(row, vo + 2 * j, sign * je.dF_dw);
+      block(row, vo + 2 * i, -sign * je.dF_dw);
+      column(row, so + e, sign * je.dF_ds);
+    }
+  }
+  for (int o = 0; o < NO_; ++o) {
+    const int e = observedElement_[o];
+    const auto [i, j] = m_.mesh.elements[e];
+    const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
+    const ElementJacobian je = elementJacobian(m_.model, k, sh[o]);
+    rowVec(oo + o, 2 * i, -je.dS_dd);
+    rowVec(oo + o, 2 * j, je.dS_dd);
+    rowVec(oo + o, vo + 2 * i, -je.dS_dw);
+    rowVec(oo + o, vo + 2 * j, je.dS_dw);
+    t.emplace_back(oo + o, oo + o, je.dS_ds);
+  }
+
+  // Held nodes: pdd = G^-1 [(Lambda + m_hat) a_ref + dF], G = Lambda + m (see controller.h). The
+  // columns of the node's own position and velocity, through which the arm's inertia, the gains and
+  // the robust term enter, are central differences of heldAcceleration(); the neighbours' columns
+  // are analytic (they enter only through the mismatch force and the robust bound rho).
+  for (size_t c = 0; c < m_.held.size(); ++c) {
+    const HeldNode& h = m_.held[c];
+    const TwoLinkArm& arm = m_.arms[c];
+    const Vec2 p = at(x, h.node);
+    const Vec2 pd = at(v, h.node);
+    const auto q = arm.inverseKinematics(p);
+    if (!q) {
+      lastFailedContact_ = static_cast<int>(c);
+      return 1;
+    }
+    const int row = vo + 2 * h.node;
+    Mat2 dP, dV;
+    for (int k = 0; k < 2; ++k) {
+      constexpr double hp = 1e-8, hv = 1e-6;  // m, m/s
+      const Vec2 ep = hp * Vec2::Unit(k), ev = hv * Vec2::Unit(k);
+      Vec2 ap, am, bp, bm;
+      if (!heldAcceleration(y, static_cast<int>(c), p + ep, pd, &ap, nullptr) ||
+          !heldAcceleration(y, static_cast<int>(c), p - ep, pd, &am, nullptr) ||
+          !heldAcceleration(y, static_cast<int>(c), p, pd + ev, &bp, nullptr) ||
+          !heldAcceleration(y, static_cast<int>(c), p, pd - ev, &bm, nullptr)) {
+        lastFailedContact_ = static_cast<int>(c);
+        return 1;
+      }
+      dP.col(k) = (ap - am) / (2 * hp);
+      dV.col(k) = (bp - bm) / (2 * hv);
+    }
+    block(row, 2 * h.node, dP);
+    block(row, vo + 2 * h.node, dV);
+
+    const Mat2 lambdaCart = cartesianInertia(arm, *q);
+    const Mat2 Ginv = (lambdaCart + m_.plant.nodeMass * Mat2::Identity()).inverse();
+    const Mat2 gain = Ginv * (lambdaCart + m_.model.nodeMass * Mat2::Identity());
+    // Robust loop: d pdd / d rho and the parts of d rho / d y that come from the neighbours.
+    Vec2 dPdd_dRho = Vec2::Zero();
+    double rhoScale = 0.0;  // d rho / d (a_hat |Ldot| + b_hat |s_hat|)
+    if (m_.robust.enabled) {
+      const Vec2 err = p - h.target;
+      const double rho = rhoBound(y, static_cast<int>(c), lambdaCart, p, pd);
+      const Vec2 w = p12_ * err + p22_ * pd;
+      const double den = rho * w.norm() + m_.robust.lambda;
+      dPdd_dRho = gain * (-w * rho * (rho * w.norm() + 2 * m_.robust.lambda) / (den * den));
+      const double mh = m_.model.nodeMass;
+      const double lambdaMin = Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
+      const double denom = lambdaMin + (1.0 - m_.robust.massUncertainty) * mh;
+      const double delta2 = m_.robust.massUncertainty * mh / denom;
+      rhoScale = m_.robust.tensionUncertainty / denom / (1.0 - delta2);
+    }
+    for (int el : h.elements) {
+      const auto& pair = m_.mesh.elements[el];
+      const auto [i, j] = pair;
+      const int other = i == h.node ? j : i;
+      const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
+      const double sHat = NO_ > 0 ? sh[observerOfElement_[el]] : s[el];
+      const ElementJacobian jp = elementJacobian(m_.plant, k, s[el]);
+      const ElementJacobian jm = elementJacobian(m_.model, k, sHat);
+      const double side = sideOf(pair, h.node);
+      // The other node is j when the held node is i (side +1): d/dz_j = +d/dd; else d/dz_i = -d/dd.
+      Mat2 dd = Ginv * (jp.dF_dd - jm.dF_dd);  // d(side*T*e)/dz_other = side*side*... = dd
+      Mat2 dw = Ginv * (jp.dF_dw - jm.dF_dw);
+      const int sHatCol = NO_ > 0 ? oo + observerOfElement_[el] : so + el;
+      Vec2 dS = side * Ginv * jp.dF_ds;
+      Vec2 dSHat = -side * Ginv * jm.dF_ds;
+      if (m_.robust.enabled) {
+        // rho grows with a_hat |Ldot| + b_hat |s_hat|; Ldot depends on the other node through
+        // +-(w^T P / L) and +-e^T, with the sign of the other node's end.
+        const double sgnRate = k.rate >= 0 ? 1.0 : -1.0;
+        const double sgnS = sHat >= 0 ? 1.0 : -1.0;
+        const double otherSign = (other == j) ? 1.0 : -1.0;
+        const Eigen::RowVector2d dRate_dd = ((Eigen::Matrix2d::Identity() - k.e * k.e.transpose()) * k.w).transpose() / k.length;
+        dd += dPdd_dRho * (rhoScale * m_.model.viscous() * sgnRate * otherSign * dRate_dd);
+        dw += dPdd_dRho * (rhoScale * m_.model.viscous() * sgnRate * otherSign * k.e.transpose());
+        dSHat += dPdd_dRho * (rhoScale * m_.model.elastic() * sgnS);
+      }
+      block(row, 2 * other, dd);
+      block(row, vo + 2 * other, dw);
+      if (NO_ > 0) {
+        column(row, so + el, dS);
+        column(row, sHatCol, dSHat);
+      } else {
+        column(row, so + el, dS + dSHat);
+      }
+    }
+  }
+  Jout.resize(size_, size_);
+  Jout.setFromTriplets(t.begin(), t.end());
+  return 0;
+}
+
+}  // namespace rheo

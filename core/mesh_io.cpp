@@ -1,0 +1,207 @@
+// Mesh files: {"nodes": [[x, y], ...], "elements": [[i, j], ...], "boundary": [i, ...]}, metres,
+// boundary counter-clockwise (docs/scenario-format.md, "Mesh files"). A mesh read here is checked
+// for everything the simulation relies on without re-checking: indices in range, every element
+// once and of non-zero length, every node in some element, a simple counter-clockwise boundary.
+#include "core/mesh.h"
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+namespace rheo {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A 200 000-node mesh written by meshToJson is about 25 MB.
+constexpr std::size_t kMaxMeshBytes = 64u << 20;
+constexpr std::size_t kMaxMeshNodes = 200000;
+
+[[noreturn]] void fail(const std::string& path, const std::string& message) { throw ScenarioError(path, message); }
+
+std::string element(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
+
+// Containers are never dumped into a message: they may be huge.
+std::string describe(const Json& v) {
+  if (v.is_array()) return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
+  if (v.is_object()) return "an object";
+  if (v.is_string()) return "a string";
+  return v.dump();
+}
+
+std::string printable(const char* what) {
+  std::string text = what;
+  if (const auto end = text.find("] "); text.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
+    text.erase(0, end + 2);
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) c = '?';
+  return text;
+}
+
+Vec2 readPoint(const Json& v, const std::string& path) {
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+    fail(path, "expected [x, y] in metres (two numbers), got " + describe(v));
+  const Vec2 p(v[0].get<double>(), v[1].get<double>());
+  if (!p.allFinite()) fail(path, "coordinates must be finite");
+  return p;
+}
+
+// A node index; 7 and 7.0 are accepted, 7.5 is not.
+int readIndex(const Json& v, const std::string& path, std::size_t nodeCount) {
+  if (!v.is_number()) fail(path, "expected a node index (an integer), got " + describe(v));
+  const double x = v.get<double>();
+  if (v.is_number_float() && std::floor(x) != x) fail(path, "expected a node index (an integer), got " + v.dump());
+  if (x < 0.0 || x >= static_cast<double>(nodeCount))
+    fail(path, "node index " + v.dump() + " out of range (mesh has " + std::to_string(nodeCount) + " nodes)");
+  return static_cast<int>(x);
+}
+
+const Json& requireArray(const Json& doc, const char* key) {
+  const auto it = doc.find(key);
+  if (it == doc.end()) fail(key, "missing; a mesh file has \"nodes\", \"elements\" and \"boundary\"");
+  if (!it->is_array()) fail(key, "expected an array, got " + describe(*it));
+  return *it;
+}
+
+std::string readFileLimited(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail("file", path + " is a folder, not a mesh file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
+  std::string text;
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxMeshBytes) fail("file", path + " is too large (a mesh file may have at most 64 MiB)");
+  }
+  if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
+  if (text.empty()) fail("file", path + " is empty");
+  return text;
+}
+
+}  // namespace
+
+std::vector<Vec2> Mesh::boundaryPolygon(const std::vector<Vec2>& positions) const {
+  if (positions.size() != nodes.size())
+    throw std::invalid_argument("boundaryPolygon: " + std::to_string(positions.size()) + " positions for a mesh of " +
+                                std::to_string(nodes.size()) + " nodes");
+  std::vector<Vec2> polygon;
+  polygon.reserve(boundary.size());
+  for (const int node : boundary) polygon.push_back(positions[static_cast<std::size_t>(node)]);
+  return polygon;
+}
+
+Mesh parseMeshJson(const std::string& jsonText) {
+  if (jsonText.size() > kMaxMeshBytes) fail("", "too large (a mesh file may have at most 64 MiB)");
+  Json doc;
+  try {
+    doc = Json::parse(jsonText);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail("", "not JSON: " + printable(e.what()) + " (byte " + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    fail("", "not JSON: " + printable(e.what()) + "; numbers must be finite");
+  }
+  if (!doc.is_object()) fail("", "expected a JSON object {\"nodes\", \"elements\", \"boundary\"}, got " + describe(doc));
+  for (const auto& [key, value] : doc.items())
+    if (key != "nodes" && key != "elements" && key != "boundary")
+      fail(key, "unknown key; a mesh file has only \"nodes\", \"elements\" and \"boundary\"");
+
+  Mesh mesh;
+  const Json& nodes = requireArray(doc, "nodes");
+  if (nodes.size() < 3) fail("nodes", "a mesh needs at least 3 nodes, got " + std::to_string(nodes.size()));
+  if (nodes.size() > kMaxMeshNodes)
+    fail("nodes", std::to_string(nodes.size()) + " nodes; a mesh may have at most " + std::to_string(kMaxMeshNodes));
+  mesh.nodes.reserve(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) mesh.nodes.push_back(readPoint(nodes[k], element("nodes", k)));
+  const std::size_t n = mesh.nodes.size();
+
+  // Two nodes closer than this (relative to the mesh's size) would give an element without a
+  // direction, and the element force divides by its length.
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : mesh.nodes) box.extend(p);
+  const double coincident = 1e-9 * box.diagonal().norm();
+
+  const Json& elements = requireArray(doc, "elements");
+  if (elements.empty()) fail("elements", "a mesh needs at least one element");
+  std::unordered_map<std::uint64_t, std::size_t> firstSeen;
+  firstSeen.reserve(elements.size());
+  std::vector<char> used(n, 0);
+  mesh.elements.reserve(elements.size());
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    const std::string path = element("elements", k);
+    const Json& e = elements[k];
+    if (!e.is_array() || e.size() != 2) fail(path, "expected [i, j], two node indices, got " + describe(e));
+    const int i = readIndex(e[0], path, n);
+    const int j = readIndex(e[1], path, n);
+    if (i == j) fail(path, "joins node " + std::to_string(i) + " to itself");
+    const auto lo = static_cast<std::uint64_t>(std::min(i, j));
+    const auto hi = static_cast<std::uint64_t>(std::max(i, j));
+    const auto [it, inserted] = firstSeen.emplace(lo * n + hi, k);
+    if (!inserted)
+      fail(path, "duplicate element: nodes " + std::to_string(lo) + " and " + std::to_string(hi) + " are already joined by " +
+                     element("elements", it->second));
+    if ((mesh.nodes[static_cast<std::size_t>(i)] - mesh.nodes[static_cast<std::size_t>(j)]).norm() <= coincident)
+      fail(path, "joins nodes " + std::to_string(i) + " and " + std::to_string(j) + ", which are at the same position");
+    used[static_cast<std::size_t>(i)] = used[static_cast<std::size_t>(j)] = 1;
+    mesh.elements.push_back({i, j});
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (!used[k]) fail(element("nodes", k), "the node is in no element (it would be a free mass point)");
+
+  const Json& boundary = requireArray(doc, "boundary");
+  if (boundary.size() < 3) fail("boundary", "needs at least 3 nodes, got " + std::to_string(boundary.size()));
+  std::vector<long long> boundaryIndex(n, -1);
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const std::string path = element("boundary", k);
+    const int node = readIndex(boundary[k], path, n);
+    long long& first = boundaryIndex[static_cast<std::size_t>(node)];
+    if (first >= 0)
+      fail(path, "node " + std::to_string(node) + " is already on the boundary at " +
+                     element("boundary", static_cast<std::size_t>(first)));
+    first = static_cast<long long>(k);
+    mesh.boundary.push_back(node);
+  }
+  const std::vector<Vec2> outline = mesh.boundaryPolygon(mesh.nodes);
+  if (polygonSelfIntersects(outline)) fail("boundary", "the boundary crosses itself");
+  const double area = polygonArea(outline);
+  const double size = box.diagonal().squaredNorm();
+  if (std::abs(area) <= 1e-12 * size) fail("boundary", "the boundary encloses no area");
+  if (area < 0.0)
+    fail("boundary", "the boundary runs clockwise (area " + Json(area).dump() +
+                         " m^2); list its nodes counter-clockwise");
+  return mesh;
+}
+
+Mesh loadMeshFile(const std::string& path) { return parseMeshJson(readFileLimited(path)); }
+
+std::string meshToJson(const Mesh& mesh) {
+  // One node or element a line: pretty-printing every number on its own line would make a
+  // 145-node mesh 1500 lines long. Numbers use nlohmann's shortest round-trip form.
+  auto number = [](double x) { return Json(x).dump(); };
+  std::string out = "{\n  \"nodes\": [";
+  for (std::size_t k = 0; k < mesh.nodes.size(); ++k)
+    out += std::string(k ? "," : "") + "\n    [" + number(mesh.nodes[k].x()) + ", " + number(mesh.nodes[k].y()) + "]";
+  out += "\n  ],\n  \"elements\": [";
+  for (std::size_t k = 0; k < mesh.elements.size(); ++k)
+    out += std::string(k ? "," : "") + "\n    [" + std::to_string(mesh.elements[k][0]) + ", " +
+           std::to_string(mesh.elements[k][1]) + "]";
+  out += "\n  ],\n  \"boundary\": [";
+  for (std::size_t k = 0; k < mesh.boundary.size(); ++k)
+    out += std::string(k ? "," : "") + (k % 16 == 0 ? "\n    " : " ") + std::to_string(mesh.boundary[k]);
+  out += "\n  ]\n}\n";
+  return out;
+}
+
+}  // namespace rheo

@@ -1,0 +1,106 @@
+#include "core/output.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace rheo {
+namespace {
+
+// Shortest text that reads back as the same double.
+std::string num(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+constexpr int kDesiredShapePoints = 720;
+
+}  // namespace
+
+std::string timeseriesCsv(const Simulation& sim) {
+  std::ostringstream out;
+  out << "t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad\n";
+  for (const Sample& s : sim.recording().samples)
+    out << num(s.t) << ',' << num(s.rmsError) << ',' << num(s.area) << ',' << num(s.areaError) << ','
+        << num(s.boundaryError) << ',' << num(s.pose.x()) << ',' << num(s.pose.y()) << ',' << num(s.pose.z()) << '\n';
+  return out.str();
+}
+
+std::string forcesCsv(const Simulation& sim) {
+  std::ostringstream out;
+  out << "t_s,contact,angle_deg,fx_N,fy_N,f_N\n";
+  const auto& contacts = sim.contacts();
+  for (const Sample& s : sim.recording().samples)
+    for (size_t c = 0; c < s.contactForce.size() && c < contacts.size(); ++c) {
+      const Vec2& f = s.contactForce[c];
+      out << num(s.t) << ',' << c << ',' << num(contacts[c].angleDeg) << ',' << num(f.x()) << ',' << num(f.y()) << ','
+          << num(f.norm()) << '\n';
+    }
+  return out.str();
+}
+
+std::string shapesCsv(const Simulation& sim) {
+  std::ostringstream out;
+  out << "kind,index,x_m,y_m\n";
+  const Mesh& mesh = sim.mesh();
+  auto write = [&out](const char* kind, const std::vector<Vec2>& points) {
+    for (size_t k = 0; k < points.size(); ++k)
+      out << kind << ',' << k << ',' << num(points[k].x()) << ',' << num(points[k].y()) << '\n';
+  };
+  write("initial", mesh.boundaryPolygon(mesh.nodes));
+  const auto& dense = sim.desiredPolygon();
+  std::vector<Vec2> desired;
+  const size_t stride = std::max<size_t>(1, dense.size() / kDesiredShapePoints);
+  for (size_t k = 0; k < dense.size(); k += stride) desired.push_back(dense[k]);
+  write("desired", desired);
+  write("final", mesh.boundaryPolygon(sim.snapshot().nodes));
+  std::vector<Vec2> initial, target;
+  for (const Contact& c : sim.contacts()) initial.push_back(c.initial), target.push_back(c.target);
+  write("contact_initial", initial);
+  write("contact_target", target);
+  return out.str();
+}
+
+std::string summaryJson(const Simulation& sim, const RunInfo& info) {
+  nlohmann::ordered_json j;
+  const auto& samples = sim.recording().samples;
+  double peak = 0.0;
+  for (const Sample& s : samples)
+    for (const Vec2& f : s.contactForce) peak = std::max(peak, f.norm());
+  j["scenario"] = info.scenarioName.empty() ? sim.scenario().name : info.scenarioName;
+  j["status"] = toString(sim.status());
+  j["message"] = sim.message();
+  j["t_end_s"] = sim.time();
+  j["steps"] = sim.steps();
+  j["rhs_evaluations"] = sim.rhsEvaluations();
+  j["jacobian_evaluations"] = sim.jacobianEvaluations();
+  j["wall_s"] = info.wallSeconds;
+  j["nodes"] = sim.mesh().nodeCount();
+  j["elements"] = sim.mesh().elementCount();
+  j["contacts"] = sim.contacts().size();
+  j["final_rms_error_m"] = samples.empty() ? 0.0 : samples.back().rmsError;
+  j["final_area_error_m2"] = samples.empty() ? 0.0 : samples.back().areaError;
+  j["final_boundary_error_m"] = samples.empty() ? 0.0 : samples.back().boundaryError;
+  j["desired_area_m2"] = sim.desiredArea();
+  j["peak_force_N"] = peak;
+  return j.dump(2) + "\n";
+}
+
+void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create folder " + dir + ": " + ec.message());
+  const std::filesystem::path d(dir);
+  writeFileAtomically((d / "timeseries.csv").string(), timeseriesCsv(sim));
+  writeFileAtomically((d / "forces.csv").string(), forcesCsv(sim));
+  writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
+  writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
+}
+
+}  // namespace rheo

@@ -1,0 +1,384 @@
+#include "core/simulation.h"
+
+#include "core/coupled_dynamics.h"
+#include "core/stiff_integrator.h"
+
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace rheo {
+
+std::string toString(RunStatus status) {
+  switch (status) {
+    case RunStatus::Ready: return "ready";
+    case RunStatus::Running: return "running";
+    case RunStatus::Finished: return "ok";
+    case RunStatus::Diverged: return "diverged";
+    case RunStatus::Error: return "error";
+  }
+  return "error";
+}
+
+namespace {
+
+constexpr int kDesiredPolygonPoints = 4096;  // chord error < 2e-8 m on the paper's shapes
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+std::string armName(int c, const Contact& contact) {
+  return "arm " + std::to_string(c) + " (contact at " + fmt(contact.angleDeg, 4) + " deg)";
+}
+
+// Mean distance of points to a closed polygon. Each point remembers its last closest segment, and
+// the search looks there first: the boundary moves little between samples.
+class BoundaryDistance {
+public:
+  explicit BoundaryDistance(const std::vector<Vec2>& polygon) : polygon_(polygon) {}
+  double meanDistance(const std::vector<Vec2>& points) {
+    if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
+    double sum = 0.0;
+    for (size_t k = 0; k < points.size(); ++k) sum += distance(points[k], cache_[k]);
+    return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
+  }
+
+private:
+  double segmentDistance(const Vec2& p, int s) const {
+    const int n = static_cast<int>(polygon_.size());
+    const Vec2& a = polygon_[(s % n + n) % n];
+    const Vec2& b = polygon_[((s + 1) % n + n) % n];
+    const Vec2 ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+    return (a + t * ab - p).norm();
+  }
+  double distance(const Vec2& p, int& cached) const {
+    const int n = static_cast<int>(polygon_.size());
+    if (cached < 0) {  // first call: full search
+      cached = 0;
+      double best = segmentDistance(p, 0);
+      for (int s = 1; s < n; ++s)
+        if (const double d = segmentDistance(p, s); d < best) best = d, cached = s;
+      return best;
+    }
+    // Later calls: walk downhill from the last closest segment to the nearest local minimum.
+    double best = segmentDistance(p, cached);
+    for (int step : {+1, -1}) {
+      for (int moved = 0; moved < n; ++moved) {
+        const int next = ((cached + step) % n + n) % n;
+        const double d = segmentDistance(p, next);
+        if (d >= best) break;
+        best = d;
+        cached = next;
+      }
+    }
+    return best;
+  }
+  const std::vector<Vec2>& polygon_;
+  std::vector<int> cache_;
+};
+
+}  // namespace
+
+class SimulationEngine {
+public:
+  SimulationEngine(const Scenario& scenario, SetupMode mode);
+
+  Scenario scenario;
+  Mesh mesh;
+  std::vector<Contact> contacts;
+  std::unique_ptr<ClosedCurve> desired;
+  std::vector<Vec2> desiredPolygon;
+  double desiredArea = 0.0;
+  std::unique_ptr<CoupledDynamics> dynamics;
+  std::unique_ptr<StiffIntegrator> integrator;
+  RunStatus status = RunStatus::Ready;
+  std::string message;
+  Recording recording;
+  long sampleIndex = 0;
+  long frameIndex = 0;
+  std::atomic<bool> stopRequested{false};
+  std::unique_ptr<BoundaryDistance> boundaryDistance;
+  Eigen::VectorXd ydot;
+  std::vector<ContactReading> readings;
+  double objectSize = 0.0;  // m, largest extent of the initial mesh
+
+  const Eigen::VectorXd& state() const { return integrator->state(); }
+  double time() const { return integrator->time(); }
+  void record(bool frameToo);
+  bool checkState();
+  RunStatus advanceTo(double t);
+};
+
+SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenario(sc) {
+  std::unique_ptr<ClosedCurve> initial;
+  try {
+    initial = makeCurve(scenario.initialShape);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError("object.shape", e.what());
+  }
+  try {
+    desired = makeCurve(scenario.target);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError("target", e.what());
+  }
+  if (desired->selfIntersects()) throw ScenarioError("target", "the desired curve crosses itself");
+  if (!(desired->area() > 0.0)) throw ScenarioError("target", "the desired curve encloses no area");
+
+  mesh = scenario.mesh.file.empty() ? generateMesh(*initial, scenario.mesh) : loadMeshFile(scenario.mesh.file);
+  const int nb = static_cast<int>(mesh.boundary.size());
+  desiredPolygon = desired->sample(kDesiredPolygonPoints);
+  desiredArea = desired->area();
+
+  // Centroid and size of the object at rest.
+  Vec2 c0 = Vec2::Zero();
+  for (const Vec2& p : mesh.nodes) c0 += p;
+  c0 /= mesh.nodeCount();
+  for (const Vec2& p : mesh.nodes) objectSize = std::max(objectSize, 2.0 * (p - c0).norm());
+
+  // Actuation points on boundary nodes.
+  const ActuatorSpec& act = scenario.actuators;
+  std::vector<int> positions = act.nodes;
+  if (positions.empty()) {
+    if (act.count < 1) throw ScenarioError("actuators.count", "needs at least one actuator");
+    if (act.count > nb)
+      throw ScenarioError("actuators.count", std::to_string(act.count) + " actuators but the boundary has " +
+                                                 std::to_string(nb) + " nodes");
+    const double firstAngle = act.firstAngleDeg * M_PI / 180.0;
+    int first = 0;
+    double bestGap = 1e300;
+    for (int b = 0; b < nb; ++b) {
+      const Vec2 r = mesh.nodes[mesh.boundary[b]] - c0;
+      const double gap = std::abs(std::remainder(std::atan2(r.y(), r.x()) - firstAngle, 2 * M_PI));
+      if (gap < bestGap - 1e-12) bestGap = gap, first = b;
+    }
+    for (int k = 0; k < act.count; ++k)
+      positions.push_back((first + static_cast<int>(std::lround(static_cast<double>(k) * nb / act.count))) % nb);
+  }
+  std::vector<bool> used(nb, false);
+  for (size_t k = 0; k < positions.size(); ++k) {
+    const std::string field = "actuators.nodes[" + std::to_string(k) + "]";
+    if (positions[k] < 0 || positions[k] >= nb)
+      throw ScenarioError(field, "boundary position " + std::to_string(positions[k]) + " out of range (boundary has " +
+                                     std::to_string(nb) + " nodes)");
+    if (used[positions[k]]) throw ScenarioError(field, "two actuators on the same boundary node");
+    used[positions[k]] = true;
+  }
+  if (!act.bases.empty() && act.bases.size() != positions.size())
+    throw ScenarioError("actuators.bases", std::to_string(act.bases.size()) + " bases for " +
+                                               std::to_string(positions.size()) + " actuators");
+
+  std::vector<Vec2> initialPoints;
+  for (int b : positions) initialPoints.push_back(mesh.nodes[mesh.boundary[b]]);
+  const PlanResult plan = planTargets(initialPoints, *desired, scenario.planner);
+
+  DynamicsModel model;
+  for (size_t c = 0; c < positions.size(); ++c) {
+    Contact contact;
+    contact.node = mesh.boundary[positions[c]];
+    contact.initial = initialPoints[c];
+    const Vec2 r = contact.initial - c0;
+    contact.angleDeg = std::atan2(r.y(), r.x()) * 180.0 / M_PI;
+    if (contact.angleDeg < 0) contact.angleDeg += 360.0;
+    contact.target = plan.targets[c];
+    contact.sigma = plan.sigma[c];
+    contact.base = act.bases.empty() ? Vec2(c0 + act.baseRadius * r.normalized()) : act.bases[c];
+    std::unique_ptr<TwoLinkArm> arm;
+    try {
+      arm = std::make_unique<TwoLinkArm>(act.arm, contact.base, act.elbowSign);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError("actuators.arm", e.what());
+    }
+    const auto qInitial = arm->inverseKinematics(contact.initial);
+    if (!qInitial)
+      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its attachment point: " +
+                                           fmt((contact.initial - contact.base).norm()) + " m from its base, reach " +
+                                           fmt(arm->reach()) + " m");
+    if (arm->manipulability(*qInitial) < 1e-3)
+      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " is singular at its attachment point");
+    const auto qTarget = arm->inverseKinematics(contact.target);
+    contact.reachable = qTarget && arm->manipulability(*qTarget) >= 1e-3;
+    if (!contact.reachable && mode == SetupMode::Run)
+      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
+                                           fmt(contact.target.x()) + ", " + fmt(contact.target.y()) + ") m: " +
+                                           fmt((contact.target - contact.base).norm()) + " m from its base, reach " +
+                                           fmt(arm->reach()) + " m" + (qTarget ? " (singular there)" : ""));
+    model.arms.push_back(*arm);
+    HeldNode h;
+    h.node = contact.node;
+    h.target = contact.target;
+    model.held.push_back(h);
+    contacts.push_back(contact);
+  }
+  model.mesh = mesh;
+  model.plant = scenario.plant;
+  model.model = scenario.model;
+  model.kp = scenario.controller.kp;
+  model.kd = scenario.controller.kd;
+  model.robust = scenario.controller.robust;
+  dynamics = std::make_unique<CoupledDynamics>(std::move(model));
+
+  for (const Contact& c : contacts)
+    if (!c.reachable) {
+      status = RunStatus::Error;
+      message = "a target is out of reach; the run cannot start";
+    }
+
+  const IntegratorSpec& is = scenario.integrator;
+  StiffIntegrator::Options options;
+  options.relTol = is.relTol;
+  options.maxStep = is.maxStep;
+  options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
+  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh.nodeCount()).setConstant(is.absTolPosition / 1.0);
+  const CoupledDynamics* dyn = dynamics.get();
+  integrator = std::make_unique<StiffIntegrator>(
+      dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
+      [dyn](double, const double* y, SparseMatrix& J) { return dyn->jacobian(y, J); }, options);
+  ydot.resize(dynamics->size());
+  boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon);
+  record(true);
+}
+
+void SimulationEngine::record(bool frameToo) {
+  const Eigen::VectorXd& y = state();
+  const int N = mesh.nodeCount();
+  dynamics->rhs(y.data(), ydot.data(), &readings);
+  Sample s;
+  s.t = time();
+  double sq = 0.0;
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    sq += (y.segment<2>(2 * contacts[c].node) - contacts[c].target).squaredNorm();
+    s.contactForce.push_back(readings.empty() ? Vec2::Zero() : readings[c].force);
+  }
+  s.rmsError = contacts.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts.size()));
+  std::vector<Vec2> boundary;
+  boundary.reserve(mesh.boundary.size());
+  for (int b : mesh.boundary) boundary.push_back(y.segment<2>(2 * b));
+  s.area = polygonArea(boundary);
+  s.areaError = std::abs(s.area - desiredArea);
+  s.boundaryError = boundaryDistance->meanDistance(boundary);
+  // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
+  Vec2 c = Vec2::Zero(), c0 = Vec2::Zero();
+  for (int n = 0; n < N; ++n) c += y.segment<2>(2 * n), c0 += mesh.nodes[n];
+  c /= N;
+  c0 /= N;
+  double sinSum = 0.0, cosSum = 0.0;
+  for (int n = 0; n < N; ++n) {
+    const Vec2 a = mesh.nodes[n] - c0, b = y.segment<2>(2 * n) - c;
+    cosSum += a.dot(b);
+    sinSum += a.x() * b.y() - a.y() * b.x();
+  }
+  s.pose = Eigen::Vector3d(c.x(), c.y(), std::atan2(sinSum, cosSum));
+  recording.samples.push_back(std::move(s));
+
+  if (!frameToo) return;
+  Frame f;
+  f.t = time();
+  f.nodes.assign(y.data(), y.data() + 2 * N);
+  const std::vector<double> T = dynamics->tensions(y.data());
+  f.tension.assign(T.begin(), T.end());
+  for (const ContactReading& r : readings) {
+    f.armAngles.push_back(static_cast<float>(r.q.x()));
+    f.armAngles.push_back(static_cast<float>(r.q.y()));
+  }
+  recording.frames.push_back(std::move(f));
+}
+
+bool SimulationEngine::checkState() {
+  const Eigen::VectorXd& y = state();
+  if (!y.allFinite()) {
+    status = RunStatus::Diverged;
+    message = "the state became non-finite at t = " + fmt(time(), 6) + " s";
+    return false;
+  }
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const double moved = (y.segment<2>(2 * n) - mesh.nodes[n]).norm();
+    if (moved > 10.0 * objectSize) {
+      status = RunStatus::Diverged;
+      message = "the object exploded at t = " + fmt(time(), 6) + " s: node " + std::to_string(n) + " moved " +
+                fmt(moved) + " m";
+      return false;
+    }
+  }
+  return true;
+}
+
+RunStatus SimulationEngine::advanceTo(double tRequested) {
+  if (status == RunStatus::Error || status == RunStatus::Diverged || status == RunStatus::Finished) return status;
+  const IntegratorSpec& is = scenario.integrator;
+  const double tEnd = std::min(tRequested, is.tEnd);
+  status = RunStatus::Running;
+  stopRequested = false;
+  while (!stopRequested) {
+    const double nextSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
+    if (nextSample > tEnd + 1e-12 * is.tEnd) break;
+    if (!integrator->advanceTo(std::min(nextSample, is.tEnd))) {
+      const int arm = dynamics->lastFailedContact();
+      if (arm >= 0 && integrator->error().find("recoverable") != std::string::npos) {
+        status = RunStatus::Error;
+        message = armName(arm, contacts[arm]) + " could not follow its node at t = " + fmt(time(), 6) +
+                  " s (out of reach or singular): " + integrator->error();
+      } else {
+        status = RunStatus::Diverged;
+        message = "the integrator failed at t = " + fmt(time(), 6) + " s: " + integrator->error();
+      }
+      return status;
+    }
+    if (!checkState()) return status;
+    ++sampleIndex;
+    const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
+    const bool frame = time() >= nextFrame - 1e-9 * is.samplePeriod;
+    if (frame) ++frameIndex;
+    record(frame);
+  }
+  if (time() >= is.tEnd - 1e-9 * is.samplePeriod) status = RunStatus::Finished;
+  else status = RunStatus::Ready;
+  return status;
+}
+
+Simulation::Simulation(const Scenario& scenario, SetupMode mode)
+    : engine_(std::make_unique<SimulationEngine>(scenario, mode)) {}
+Simulation::~Simulation() = default;
+const Scenario& Simulation::scenario() const { return engine_->scenario; }
+const Mesh& Simulation::mesh() const { return engine_->mesh; }
+const std::vector<Contact>& Simulation::contacts() const { return engine_->contacts; }
+double Simulation::desiredArea() const { return engine_->desiredArea; }
+const std::vector<Vec2>& Simulation::desiredPolygon() const { return engine_->desiredPolygon; }
+double Simulation::time() const { return engine_->time(); }
+RunStatus Simulation::status() const { return engine_->status; }
+const std::string& Simulation::message() const { return engine_->message; }
+long Simulation::steps() const { return engine_->integrator->steps(); }
+long Simulation::rhsEvaluations() const { return engine_->integrator->rhsEvaluations(); }
+long Simulation::jacobianEvaluations() const { return engine_->integrator->jacobianEvaluations(); }
+RunStatus Simulation::advanceTo(double t) { return engine_->advanceTo(t); }
+void Simulation::requestStop() { engine_->stopRequested = true; }
+const Recording& Simulation::recording() const { return engine_->recording; }
+
+Snapshot Simulation::snapshot() const {
+  const SimulationEngine& e = *engine_;
+  const Eigen::VectorXd& y = e.state();
+  Snapshot s;
+  s.t = e.time();
+  const int N = e.mesh.nodeCount();
+  for (int n = 0; n < N; ++n) {
+    s.nodes.push_back(y.segment<2>(2 * n));
+    s.velocities.push_back(y.segment<2>(2 * N + 2 * n));
+  }
+  s.tension = e.dynamics->tensions(y.data());
+  Eigen::VectorXd ydot(y.size());
+  std::vector<ContactReading> readings;
+  e.dynamics->rhs(y.data(), ydot.data(), &readings);
+  for (const ContactReading& r : readings) {
+    s.contactForce.push_back(r.force);
+    s.armAngles.push_back(r.q);
+    s.armTorques.push_back(r.torque);
+  }
+  return s;
+}
+
+}  // namespace rheo

@@ -1,0 +1,135 @@
+#include "core/stiff_integrator.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+namespace rheo {
+
+struct StiffIntegrator::Impl {
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr;
+  N_Vector absTol = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  Rhs rhs;
+  Jacobian jacobian;
+  Sparse J;
+  std::string lastMessage;
+
+  static int f(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  }
+
+  static int jac(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix Jac, void* user, N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    const int flag = self->jacobian(t, N_VGetArrayPointer(y), self->J);
+    if (flag != 0) return flag;
+    return self->copyInto(Jac);
+  }
+
+  int copyInto(SUNMatrix Jac) {
+    J.makeCompressed();
+    const auto nnz = static_cast<sunindextype>(J.nonZeros());
+    if (SUNSparseMatrix_NNZ(Jac) < nnz && SUNSparseMatrix_Reallocate(Jac, nnz) != 0) return -1;
+    static_assert(sizeof(sunindextype) == sizeof(Sparse::StorageIndex), "index types must agree");
+    std::memcpy(SUNSparseMatrix_IndexPointers(Jac), J.outerIndexPtr(), sizeof(sunindextype) * (J.cols() + 1));
+    std::memcpy(SUNSparseMatrix_IndexValues(Jac), J.innerIndexPtr(), sizeof(sunindextype) * nnz);
+    std::memcpy(SUNSparseMatrix_Data(Jac), J.valuePtr(), sizeof(double) * nnz);
+    return 0;
+  }
+
+  static void onError(int /*code*/, const char* module, const char* function, char* message, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->lastMessage = std::string(module) + "/" + function + ": " + message;
+  }
+
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (absTol) N_VDestroy(absTol);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options)
+    : impl_(std::make_unique<Impl>()), y_(y0), t_(t0) {
+  Impl& im = *impl_;
+  im.rhs = std::move(rhs);
+  im.jacobian = std::move(jacobian);
+  const auto n = static_cast<sunindextype>(y0.size());
+  if (options.absTol.size() != y0.size()) throw std::invalid_argument("absolute tolerance: one per component needed");
+  if (SUNContext_Create(nullptr, &im.ctx) != 0) throw std::runtime_error("CVODE: cannot create a context");
+  im.y = N_VNew_Serial(n, im.ctx);
+  im.absTol = N_VNew_Serial(n, im.ctx);
+  std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(im.y));
+  std::copy(options.absTol.data(), options.absTol.data() + n, N_VGetArrayPointer(im.absTol));
+
+  // The Jacobian's pattern is fixed: evaluate it once to size the sparse matrix.
+  if (im.jacobian(t0, y0.data(), im.J) != 0) throw std::runtime_error("the initial state is not admissible");
+  im.J.makeCompressed();
+  im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
+  im.LS = SUNLinSol_KLU(im.y, im.A, im.ctx);
+  im.mem = CVodeCreate(CV_BDF, im.ctx);
+  if (!im.y || !im.absTol || !im.A || !im.LS || !im.mem) throw std::runtime_error("CVODE: out of memory");
+  CVodeSetErrHandlerFn(im.mem, &Impl::onError, &im);
+  if (CVodeInit(im.mem, &Impl::f, t0, im.y) != CV_SUCCESS || CVodeSVtolerances(im.mem, options.relTol, im.absTol) != CV_SUCCESS ||
+      CVodeSetUserData(im.mem, &im) != CV_SUCCESS || CVodeSetLinearSolver(im.mem, im.LS, im.A) != CV_SUCCESS ||
+      CVodeSetJacFn(im.mem, &Impl::jac) != CV_SUCCESS || CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
+      CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS)
+    throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
+}
+
+StiffIntegrator::~StiffIntegrator() = default;
+
+bool StiffIntegrator::advanceTo(double tout) {
+  if (tout <= t_) return true;
+  realtype tret = t_;
+  const int flag = CVode(impl_->mem, tout, impl_->y, &tret, CV_NORMAL);
+  const double* y = N_VGetArrayPointer(impl_->y);
+  std::copy(y, y + y_.size(), y_.data());
+  t_ = tret;
+  if (flag < 0) {
+    if (impl_->lastMessage.empty()) {
+      char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODE
+      error_ = name ? name : "CVODE failed";
+      std::free(name);
+    } else {
+      error_ = impl_->lastMessage;
+    }
+    return false;
+  }
+  return true;
+}
+
+long StiffIntegrator::steps() const {
+  long n = 0;
+  CVodeGetNumSteps(impl_->mem, &n);
+  return n;
+}
+
+long StiffIntegrator::rhsEvaluations() const {
+  long n = 0;
+  CVodeGetNumRhsEvals(impl_->mem, &n);
+  return n;
+}
+
+long StiffIntegrator::jacobianEvaluations() const {
+  long n = 0;
+  CVodeGetNumJacEvals(impl_->mem, &n);
+  return n;
+}
+
+}  // namespace rheo

@@ -1,0 +1,54 @@
+#pragma once
+// Adaptive variable-order BDF integration (SUNDIALS CVODE) of y' = f(y) with an analytic sparse
+// Jacobian and a sparse direct solve (KLU). CVODE reuses a factorisation over many steps and lets
+// the steps grow once the object only relaxes: after the first second of a shaping run, steps of
+// a sizeable fraction of a second are accurate.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace rheo {
+
+class StiffIntegrator {
+public:
+  using Vector = Eigen::VectorXd;
+  using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
+  /// f(t, y, ydot): 0 ok, > 0 recoverable (retry with a smaller step), < 0 fatal.
+  using Rhs = std::function<int(double t, const double* y, double* ydot)>;
+  /// df/dy into J; the sparsity pattern must be the same on every call.
+  using Jacobian = std::function<int(double t, const double* y, Sparse& J)>;
+
+  struct Options {
+    double relTol = 1e-6;
+    Vector absTol;          // one per component
+    double maxStep = 0.5;   // s
+    long maxSteps = 200000; // per advance call
+  };
+
+  StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options);
+  ~StiffIntegrator();
+  StiffIntegrator(const StiffIntegrator&) = delete;
+  StiffIntegrator& operator=(const StiffIntegrator&) = delete;
+
+  /// Integrates to tout (interpolating there; the internal steps may run past it).
+  /// Returns false on failure; error() says why.
+  bool advanceTo(double tout);
+  double time() const { return t_; }
+  const Vector& state() const { return y_; }
+  long steps() const;
+  long rhsEvaluations() const;
+  long jacobianEvaluations() const;
+  const std::string& error() const { return error_; }
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Vector y_;
+  double t_ = 0.0;
+  std::string error_;
+};
+
+}  // namespace rheo

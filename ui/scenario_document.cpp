@@ -1,0 +1,42 @@
+#include "ui/scenario_document.h"
+
+#include "ui/scenario_edit_command.h"
+
+namespace rheo::ui {
+
+ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent), preview_(buildPlanPreview(scenario_)) {
+  connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit dirtyChanged(!clean); });
+}
+
+void ScenarioDocument::edit(const Scenario& next, const QString& description, int mergeId) {
+  undoStack_.push(new ScenarioEditCommand(this, scenario_, next, description, mergeId));
+}
+
+void ScenarioDocument::reset(const Scenario& scenario, const QString& fileName) {
+  undoStack_.clear();
+  fileName_ = fileName;
+  setScenario(scenario);
+  undoStack_.setClean();
+  emit fileNameChanged(fileName_);
+  emit dirtyChanged(false);
+}
+
+void ScenarioDocument::markSaved(const QString& fileName) {
+  fileName_ = fileName;
+  undoStack_.setClean();
+  emit fileNameChanged(fileName_);
+}
+
+int ScenarioDocument::newGestureId() {
+  // Ids below 1000 are free for fixed uses; gesture ids never repeat within a session.
+  static int next = 1000;
+  return ++next;
+}
+
+void ScenarioDocument::setScenario(const Scenario& scenario) {
+  scenario_ = scenario;
+  preview_ = buildPlanPreview(scenario_);
+  emit scenarioChanged();
+}
+
+}  // namespace rheo::ui

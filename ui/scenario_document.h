@@ -1,0 +1,54 @@
+#pragma once
+// The document: the scenario being edited, its file name and dirty flag, and the plan preview that
+// follows every change. Every edit goes through edit(), which pushes an undoable command, so the
+// undo stack holds the whole editing history; undo and redo come back through setScenario().
+#include "core/scenario.h"
+#include "ui/plan_preview.h"
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+
+namespace rheo::ui {
+
+class ScenarioDocument : public QObject {
+  Q_OBJECT
+
+public:
+  explicit ScenarioDocument(QObject* parent = nullptr);
+
+  const Scenario& scenario() const { return scenario_; }
+  const PlanPreview& preview() const { return preview_; }
+  QUndoStack* undoStack() { return &undoStack_; }
+
+  /// Replaces the scenario by `next` as one undoable step. Consecutive edits with the same
+  /// mergeId (>= 0) collapse into one step: a drag, or a spin box stepped with its arrows.
+  void edit(const Scenario& next, const QString& description, int mergeId = -1);
+  /// A fresh document (new, open, example): clears the history and marks it clean.
+  void reset(const Scenario& scenario, const QString& fileName);
+  /// After a save under fileName: the current state is the clean one.
+  void markSaved(const QString& fileName);
+
+  QString fileName() const { return fileName_; }
+  bool isDirty() const { return !undoStack_.isClean(); }
+
+  /// A merge id for one drag gesture, different from every earlier one.
+  static int newGestureId();
+
+signals:
+  /// After every change of the scenario (edit, undo, redo, reset); the preview is already rebuilt.
+  void scenarioChanged();
+  void dirtyChanged(bool dirty);
+  void fileNameChanged(const QString& fileName);
+
+private:
+  friend class ScenarioEditCommand;
+  void setScenario(const Scenario& scenario);
+
+  Scenario scenario_;
+  PlanPreview preview_;
+  QUndoStack undoStack_;
+  QString fileName_;
+};
+
+}  // namespace rheo::ui

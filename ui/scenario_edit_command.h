@@ -1,0 +1,28 @@
+#pragma once
+// One undoable edit of the document: the scenario before and after. A Scenario is a few kilobytes,
+// so storing both whole keeps every command trivially correct, whatever it changed.
+#include "core/scenario.h"
+
+#include <QUndoCommand>
+
+namespace rheo::ui {
+
+class ScenarioDocument;
+
+class ScenarioEditCommand : public QUndoCommand {
+public:
+  ScenarioEditCommand(ScenarioDocument* document, Scenario before, Scenario after, const QString& text,
+                      int mergeId);
+  void undo() override;
+  void redo() override;
+  int id() const override { return mergeId_; }
+  bool mergeWith(const QUndoCommand* other) override;
+
+private:
+  ScenarioDocument* document_;
+  Scenario before_;
+  Scenario after_;
+  int mergeId_;
+};
+
+}  // namespace rheo::ui

@@ -1,0 +1,91 @@
+#pragma once
+// The centre of the window: the object, its plan and the arms (painted by paintScene), with wheel
+// zoom, drag pan and fit-to-view. Left-dragging a shape handle, an actuator (along the boundary,
+// snapping to boundary nodes) or an arm base edits the scenario through signals; a click on an
+// actuator toggles its force trace. Painting only reads the latest content, so a live run costs
+// one paint per posted snapshot.
+#include "ui/scene_content.h"
+#include "ui/view_transform.h"
+
+#include <QImage>
+#include <QWidget>
+
+namespace rheo::ui {
+
+class SceneView : public QWidget {
+  Q_OBJECT
+
+public:
+  explicit SceneView(QWidget* parent = nullptr);
+
+  const SceneContent& content() const { return content_; }
+  /// Replaces what is drawn. The view is fitted to it while the user has not zoomed or panned.
+  void setContent(SceneContent content);
+  /// Only the moving parts: node positions, tensions, arm angles, time and caption.
+  void setState(const std::vector<Vec2>& nodes, const std::vector<double>& tension,
+                const std::vector<Eigen::Vector2d>& armAngles, double time, const QString& caption);
+  void setPickedContacts(const std::map<int, QColor>& picked);
+  /// Whether drags edit the scenario (off while a run is live); clicks still pick traces.
+  void setEditingEnabled(bool enabled) { editingEnabled_ = enabled; }
+  bool editingEnabled() const { return editingEnabled_; }
+
+  const ViewTransform& view() const { return view_; }
+  void setView(const ViewTransform& view);
+  SceneLayers& layers() { return layers_; }
+
+  /// Widget position of a world point (m), for tests and tools.
+  QPointF widgetPosition(const Vec2& world) const { return view_.toWidget(world); }
+
+  /// The scene as an image of the given size (the current view, rescaled to fit the new size).
+  QImage renderImage(const QSize& size) const;
+  /// Writes the scene as SVG; false on failure.
+  bool saveSvg(const QString& path, const QSize& size) const;
+
+  QSize sizeHint() const override { return {760, 640}; }
+
+public slots:
+  void fitToView();
+  void zoomIn() { zoomBy(1.25); }
+  void zoomOut() { zoomBy(0.8); }
+
+signals:
+  /// A drag gesture started (gestureId groups its edits into one undo step).
+  void controlPointMoved(int index, const rheo::Vec2& position, int gestureId);
+  void actuatorMoved(int contact, int meshNode, int gestureId);
+  void baseMoved(int contact, const rheo::Vec2& position, int gestureId);
+  void contactClicked(int contact);
+  void viewChanged();
+
+protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+  void leaveEvent(QEvent* event) override;
+
+private:
+  enum class Drag { None, Pan, ControlPoint, Actuator, Base };
+  int handleAt(const QPointF& pos) const;
+  int contactAt(const QPointF& pos) const;
+  int baseAt(const QPointF& pos) const;
+  void zoomBy(double factor, const QPointF* about = nullptr);
+  void updateHover(const QPointF& pos);
+
+  SceneContent content_;
+  SceneLayers layers_;
+  ViewTransform view_;
+  bool autoFit_ = true;
+  bool editingEnabled_ = true;
+  Drag drag_ = Drag::None;
+  int dragIndex_ = -1;
+  int gestureId_ = -1;
+  bool moved_ = false;
+  QPointF pressPos_;
+  QPointF lastPos_;
+};
+
+}  // namespace rheo::ui
