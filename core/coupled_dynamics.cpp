@@ -20,6 +20,13 @@ Vec2 at(const double* a, int node) { return Vec2(a[2 * node], a[2 * node + 1]); 
 // Direction of element e as seen from node n: +1 when n is its first node (force +T e on n).
 int sideOf(const std::array<int, 2>& element, int node) { return element[0] == node ? +1 : -1; }
 
+// A smooth |x| >= |x| for the robust bound: a kink in rho is amplified by the boundary layer's high
+// gain rho^2 / lambda into a kink of the held node's acceleration, which stalls the BDF step control.
+constexpr double kRateSmoothing = 1e-6;     // m/s
+constexpr double kStretchSmoothing = 1e-9;  // m
+double smoothAbs(double x, double eps) { return std::sqrt(x * x + eps * eps); }
+double smoothSign(double x, double eps) { return x / std::sqrt(x * x + eps * eps); }
+
 }  // namespace
 
 CoupledDynamics::CoupledDynamics(DynamicsModel model) : m_(std::move(model)) {
@@ -72,7 +79,7 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
   // rho of eq. 36 from bounds the controller can evaluate with its model alone:
   //   delta2 = |(Lambda + m)^-1 (m_hat - m)| <= eps_m m_hat / (lambda_min(Lambda) + (1 - eps_m) m_hat)
   //   delta1 = delta2 |[Kp Kd]|
-  //   delta3 = |(Lambda + m)^-1 dF_int| <= eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same denominator)
+  //   delta3 = |(Lambda + m)^-1 dF_int| <= floor + eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same denominator)
   const RobustSpec& r = m_.robust;
   const double mh = m_.model.nodeMass;
   const double lambdaMin = Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
@@ -88,9 +95,10 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
     const auto k = elementKinematics(i == held ? p : at(y, i), j == held ? p : at(y, j),
                                      i == held ? pd : at(y + 2 * N_, i), j == held ? pd : at(y + 2 * N_, j));
     const double sHat = NO_ > 0 ? sh[observerOfElement_[el]] : s[el];
-    tensionBound += std::abs(m_.model.viscous() * k.rate) + std::abs(m_.model.elastic() * sHat);
+    tensionBound += m_.model.viscous() * smoothAbs(k.rate, kRateSmoothing) +
+                    m_.model.elastic() * smoothAbs(sHat, kStretchSmoothing);
   }
-  const double delta3 = r.tensionUncertainty * tensionBound / denom;
+  const double delta3 = r.disturbanceFloor + r.tensionUncertainty * tensionBound / denom;
   const double errorNorm = std::sqrt(e.squaredNorm() + edot.squaredNorm());
   return (delta1 * errorNorm + delta3) / (1.0 - delta2);
 }
@@ -220,6 +228,9 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
   };
 
   for (int n = 0; n < 2 * N_; ++n) t.emplace_back(n, vo + n, 1.0);  // xdot = v
+  // A stored (possibly zero) diagonal everywhere: CVODE forms I - gamma J in place, and a diagonal
+  // missing from the pattern sends SUNMatScaleAddI_Sparse down a slow reallocating path every setup.
+  for (int n = 0; n < size_; ++n) t.emplace_back(n, n, 0.0);
 
   const double invMass = 1.0 / m_.plant.nodeMass;
   for (int e = 0; e < NE_; ++e) {
@@ -324,8 +335,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       if (m_.robust.enabled) {
         // rho grows with a_hat |Ldot| + b_hat |s_hat|; Ldot depends on the other node through
         // +-(w^T P / L) and +-e^T, with the sign of the other node's end.
-        const double sgnRate = k.rate >= 0 ? 1.0 : -1.0;
-        const double sgnS = sHat >= 0 ? 1.0 : -1.0;
+        const double sgnRate = smoothSign(k.rate, kRateSmoothing);
+        const double sgnS = smoothSign(sHat, kStretchSmoothing);
         const double otherSign = (other == j) ? 1.0 : -1.0;
         const Eigen::RowVector2d dRate_dd = ((Eigen::Matrix2d::Identity() - k.e * k.e.transpose()) * k.w).transpose() / k.length;
         dd += dPdd_dRho * (rhoScale * m_.model.viscous() * sgnRate * otherSign * dRate_dd);

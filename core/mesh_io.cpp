@@ -27,6 +27,7 @@ using Json = nlohmann::ordered_json;
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr std::size_t kMaxMeshNodes = 200000;
+constexpr int kMaxNesting = 16;  // levels of arrays and objects
 
 [[noreturn]] void fail(const std::string& path, const std::string& message) { throw ScenarioError(path, message); }
 
@@ -52,7 +53,7 @@ std::string printable(const char* what) {
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
     fail(path, "expected [x, y] in metres (two numbers), got " + describe(v));
-  const Vec2 p(v[0].get<double>(), v[1].get<double>());
+  Vec2 p(v[0].get<double>(), v[1].get<double>());
   if (!p.allFinite()) fail(path, "coordinates must be finite");
   return p;
 }
@@ -107,7 +108,13 @@ Mesh parseMeshJson(const std::string& jsonText) {
   if (jsonText.size() > kMaxMeshBytes) fail("", "too large (a mesh file may have at most 64 MiB)");
   Json doc;
   try {
-    doc = Json::parse(jsonText);
+    // A mesh file is 3 levels deep; refusing absurd nesting early keeps a hostile file cheap.
+    doc = Json::parse(jsonText, [](int depth, nlohmann::json::parse_event_t event, Json&) {
+      if ((event == nlohmann::json::parse_event_t::object_start || event == nlohmann::json::parse_event_t::array_start) &&
+          depth >= kMaxNesting)
+        fail("", "nested deeper than " + std::to_string(kMaxNesting) + " levels");
+      return true;
+    });
   } catch (const nlohmann::json::parse_error& e) {
     fail("", "not JSON: " + printable(e.what()) + " (byte " + std::to_string(e.byte) + ")");
   } catch (const nlohmann::json::exception& e) {

@@ -81,6 +81,7 @@ std::string summaryJson(const Simulation& sim, const RunInfo& info) {
   j["rhs_evaluations"] = sim.rhsEvaluations();
   j["jacobian_evaluations"] = sim.jacobianEvaluations();
   j["wall_s"] = info.wallSeconds;
+  j["integrator"] = sim.integratorStatistics();
   j["nodes"] = sim.mesh().nodeCount();
   j["elements"] = sim.mesh().elementCount();
   j["contacts"] = sim.contacts().size();

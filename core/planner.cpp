@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -142,6 +143,7 @@ struct Objective {
   const std::vector<Bracket>* brackets;
   const std::vector<std::size_t>* free;  // index of each optimisation variable's contact
   double below;                          // sigma step that reaches into the span below a point
+  double scale;                          // 1/m^2: makes Pi dimensionless, of order one
 };
 
 double objective(const std::vector<double>& x, std::vector<double>& grad, void* data) {
@@ -157,7 +159,14 @@ double objective(const std::vector<double>& x, std::vector<double>& grad, void* 
     const bool atUpper = x[v] >= (*o->brackets)[i].hi;
     grad[v] = atUpper ? term.slope(x[v], term.curve->tangent(x[v] - o->below)) : term.slope(x[v]);
   }
-  return pi;
+  bool finite = std::isfinite(pi);
+  for (double& g : grad) {
+    g *= o->scale;
+    finite = finite && std::isfinite(g);
+  }
+  // NLopt turns this into an exception from optimize(), and the planner falls back to golden section.
+  if (!finite) throw std::domain_error("non-finite energy or gradient");
+  return pi * o->scale;
 }
 
 void validate(const std::vector<Vec2>& contacts, const PlannerOptions& options) {
@@ -208,7 +217,11 @@ PlanResult planTargets(const std::vector<Vec2>& contacts, const ClosedCurve& des
     bool usable = true;
     try {
       nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(free.size()));
-      Objective data{&terms, &brackets, &free, 1e-9 * spacing};
+      // L-BFGS stops on an absolute gradient threshold of its own: Pi in units of the curve's size
+      // squared (its radius-equivalent P / 2 pi) makes that threshold mean the same for any curve.
+      const double size = desired.perimeter() / (2.0 * std::numbers::pi);
+      const double scale = std::isfinite(size) && size > 0.0 ? 1.0 / (size * size) : 1.0;
+      Objective data{&terms, &brackets, &free, 1e-9 * spacing, scale};
       opt.set_min_objective(objective, &data);
       opt.set_lower_bounds(lower);
       opt.set_upper_bounds(upper);
@@ -217,6 +230,7 @@ PlanResult planTargets(const std::vector<Vec2>& contacts, const ClosedCurve& des
       opt.set_maxeval(1000 + 100 * static_cast<int>(free.size()));
       double value = 0.0;
       opt.optimize(solution, value);
+      usable = std::isfinite(value);
     } catch (const nlopt::roundoff_limited&) {
       // NLopt leaves its best point in solution; it is as good as rounding allows. Checked below.
     } catch (const std::exception&) {

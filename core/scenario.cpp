@@ -49,6 +49,7 @@ constexpr double kMinSamplePeriod = 1e-5;        // s
 constexpr double kMaxSamples = 1e7;              // time-series rows per run
 constexpr double kMaxFrameNodePositions = 2e8;   // frames x nodes (16 bytes each: 3.2 GB)
 constexpr int kMaxSeedSamples = 100000;
+constexpr std::size_t kMaxNesting = 64;          // levels of arrays and objects
 
 // ---------------------------------------------------------------------------------------------
 // Text for messages
@@ -140,6 +141,9 @@ public:
     switch (event) {
       case Event::object_start:
       case Event::array_start:
+        // A scenario is 4 levels deep; refusing absurd nesting early keeps a hostile file cheap.
+        if (frames_.size() >= kMaxNesting)
+          fail(path(), "nested deeper than " + std::to_string(kMaxNesting) + " levels");
         frames_.emplace_back();
         frames_.back().isObject = (event == Event::object_start);
         break;
@@ -162,12 +166,14 @@ public:
 
   // The JSON path of the value being parsed, e.g. "material.plant.k1_N_per_m" or "target.points_m[3]".
   std::string path() const {
-    std::string out;
+    std::string out;  // appended in place, so a deep path costs linear time
     for (const Frame& frame : frames_) {
       if (frame.isObject) {
-        if (frame.hasKey) out = child(out, frame.key);
+        if (!frame.hasKey) continue;
+        if (!out.empty()) out += '.';
+        out += frame.key;
       } else {
-        out = element(out, frame.index);
+        out += '[' + std::to_string(frame.index) + ']';
       }
     }
     return out;
@@ -215,7 +221,8 @@ Json parseDocument(const std::string& text) {
     const std::string hint = message.find("invalid literal") != std::string::npos
                                  ? "; JSON values are numbers, \"strings\", true, false, null, arrays and objects (no NaN or Infinity)"
                                  : "";
-    fail("", "not JSON: " + message + " (byte " + std::to_string(e.byte) + ")" + (where.empty() ? "" : ", near " + where) + hint);
+    const std::string near = where.size() > 200 ? where.substr(0, 200) + "..." : where;
+    fail("", "not JSON: " + message + " (byte " + std::to_string(e.byte) + ")" + (near.empty() ? "" : ", near " + near) + hint);
   } catch (const nlohmann::json::out_of_range& e) {
     // The lexer refuses numbers beyond the double range (1e999 would be inf).
     fail(tracker.path(), "number out of range: " + cleanParserMessage(e.what()) + "; numbers must be finite");
@@ -409,7 +416,7 @@ void readShape(const Json& v, const std::string& path, ShapeSpec& spec) {
   const std::string kindName = toString(spec.kind);
   rejectUnknownKeys(v, path, known, article(kindName) + ", which takes " + ownText, others);
 
-  const Section section(v, path, known);
+  const Section section(v, path, known);  // keys were checked just above, with the kind in the message
   section.number("radius_m", spec.radius);
   section.number("a_m", spec.a);
   section.number("b_m", spec.b);
@@ -530,13 +537,15 @@ void readController(const Json& v, const std::string& path, ControllerSpec& c) {
   s.number("kd_per_s", c.kd);
   if (const Json* robust = s.find("robust")) {
     const Section r(*robust, s.path("robust"),
-                    {"enabled", "q_position_per_s2", "q_velocity", "lambda", "mass_uncertainty", "tension_uncertainty"});
+                    {"enabled", "q_position_per_s2", "q_velocity", "lambda", "mass_uncertainty", "tension_uncertainty",
+                     "disturbance_floor_m_per_s2"});
     r.boolean("enabled", c.robust.enabled);
     r.number("q_position_per_s2", c.robust.qPosition);
     r.number("q_velocity", c.robust.qVelocity);
     r.number("lambda", c.robust.lambda);
     r.number("mass_uncertainty", c.robust.massUncertainty);
     r.number("tension_uncertainty", c.robust.tensionUncertainty);
+    r.number("disturbance_floor_m_per_s2", c.robust.disturbanceFloor);
   }
 }
 
@@ -684,6 +693,8 @@ void validateController(const ControllerSpec& c) {
           "must be in [0, 1), got " + numberText(r.massUncertainty));
   require(r.tensionUncertainty >= 0.0 && r.tensionUncertainty <= 10.0, "controller.robust.tension_uncertainty",
           "must be in [0, 10], got " + numberText(r.tensionUncertainty));
+  require(r.disturbanceFloor >= 0.0, "controller.robust.disturbance_floor_m_per_s2",
+          "must be >= 0, got " + numberText(r.disturbanceFloor));
 }
 
 void validatePlanner(const PlannerOptions& p) {
@@ -761,8 +772,7 @@ std::string readFileLimited(const std::string& path, std::size_t limit, const st
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
     if (text.size() > limit)
-      fail("file", path + " is too large (more than " + std::to_string(limit >> 20) + " MiB; a " + what +
-                       " file may have at most " + std::to_string(limit >> 20) + " MiB)");
+      fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) + " MiB)");
   }
   if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
   if (text.empty()) fail("file", path + " is empty");
@@ -914,6 +924,7 @@ Json scenarioDocument(const Scenario& s, const std::string& meshFile) {
   robust["lambda"] = c.robust.lambda;
   robust["mass_uncertainty"] = c.robust.massUncertainty;
   robust["tension_uncertainty"] = c.robust.tensionUncertainty;
+  robust["disturbance_floor_m_per_s2"] = c.robust.disturbanceFloor;
   Json controller;
   controller["kp_per_s2"] = c.kp;
   controller["kd_per_s"] = c.kd;
@@ -953,7 +964,7 @@ Json scenarioDocument(const Scenario& s, const std::string& meshFile) {
 }  // namespace
 
 std::string scenarioToJson(const Scenario& scenario) {
-  return scenarioDocument(scenario, scenario.mesh.file).dump(2) + "\n";
+  return scenarioDocument(scenario, scenario.mesh.file).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 void saveScenario(const Scenario& scenario, const std::string& path) {
@@ -968,7 +979,8 @@ void saveScenario(const Scenario& scenario, const std::string& path) {
     const fs::path relative = mesh.lexically_relative(folder);
     if (!ec && !relative.empty() && *relative.begin() != "..") meshFile = relative.string();
   }
-  writeFileAtomically(path, scenarioDocument(scenario, meshFile).dump(2) + "\n");
+  // Invalid UTF-8 (a name pasted from elsewhere) becomes U+FFFD rather than failing the save.
+  writeFileAtomically(path, scenarioDocument(scenario, meshFile).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
 void writeFileAtomically(const std::string& requestedPath, const std::string& text) {

@@ -49,6 +49,9 @@ struct RobustSpec {
   double lambda = 1e-4;           // m/s^3 (units of rho^2 B^T P e), smoothing of eq. 33, > 0
   double massUncertainty = 0.3;   // relative bound on the node mass error, < 1
   double tensionUncertainty = 1.0;  // relative bound on each element's tension error
+  double disturbanceFloor = 1.0;  // m/s^2, part of the disturbance bound delta3 that never decays: the
+                                  // plant's internal state drifts away from the controller's estimate,
+                                  // so a bound made only of model terms vanishes as they relax
 };
 
 struct ControllerSpec {

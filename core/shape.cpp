@@ -23,14 +23,31 @@ double wrapUnit(double sigma) {
   return w >= 1.0 ? 0.0 : w;  // -1e-18 - floor(-1e-18) rounds to 1.0
 }
 
+/// (cos 2 pi sigma, sin 2 pi sigma) with the quarter turns taken exactly: near the axes the small
+/// component keeps its full relative accuracy (cos(2 pi * 0.25) is 0, not 6e-17), which the
+/// superellipse's |cos|^n needs next to its cusps.
+Vec2 unitCircle(double sigma) {
+  const double quarters = std::round(4.0 * sigma);
+  const double rest = sigma - 0.25 * quarters;  // exact, |rest| <= 1/8
+  const double c = std::cos(kTwoPi * rest), s = std::sin(kTwoPi * rest);
+  switch (static_cast<int>(quarters - 4.0 * std::floor(quarters / 4.0))) {
+    case 1: return Vec2(-s, c);
+    case 2: return Vec2(-c, -s);
+    case 3: return Vec2(s, -c);
+    default: return Vec2(c, s);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Quadrature. The 15-point Gauss-Kronrod rule with its embedded 7-point Gauss rule (QUADPACK's
-// qk15): the difference of the two is a pessimistic error estimate, so an adaptive bisection on it
-// reaches near machine precision on smooth panels in one step and still converges on a panel that
-// ends in an integrable singularity (a superellipse with exponent < 1 has infinite speed at its cusps).
+// qk15): the difference of the two is a pessimistic error estimate, so a globally adaptive bisection
+// on it reaches near machine precision on smooth panels in one step and still converges on a panel
+// that ends in an integrable singularity (a superellipse with exponent < 1 has infinite speed at its
+// cusps).
 struct KronrodPair {
-  double kronrod;
-  double gauss;
+  double kronrod;   // the 15-point estimate
+  double gauss;     // the embedded 7-point estimate
+  double absolute;  // the 15-point estimate of the integral of |f|: the scale of rounding errors
 };
 
 template <class F>
@@ -53,23 +70,56 @@ KronrodPair kronrod15(const F& f, double a, double b) {
   const double fc = f(centre);
   double k = wk[7] * fc;
   double g = wg[3] * fc;
+  double absolute = wk[7] * std::abs(fc);
   for (int j = 0; j < 7; ++j) {
-    const double dx = half * xk[static_cast<std::size_t>(j)];
-    const double pair = f(centre - dx) + f(centre + dx);
-    k += wk[static_cast<std::size_t>(j)] * pair;
-    if (j % 2 == 1) g += wg[static_cast<std::size_t>(j / 2)] * pair;
+    const std::size_t i = static_cast<std::size_t>(j);
+    const double dx = half * xk[i];
+    const double f1 = f(centre - dx), f2 = f(centre + dx);
+    k += wk[i] * (f1 + f2);
+    absolute += wk[i] * (std::abs(f1) + std::abs(f2));
+    if (j % 2 == 1) g += wg[i / 2] * (f1 + f2);
   }
-  return {k * half, g * half};
+  return {k * half, g * half, absolute * std::abs(half)};
 }
 
-/// Integral of f over [a, b] to the absolute tolerance absTol (bisecting where the estimate is poor).
+/// Integral of f over [a, b] to the absolute tolerance absTol, or as close as rounding allows:
+/// the piece with the largest error estimate is bisected until the total estimate is below the
+/// tolerance (or below 50 eps times the integral of |f|), at most maxPieces pieces.
 template <class F>
-double integrate(const F& f, double a, double b, double absTol, int depth = 50) {
-  const KronrodPair e = kronrod15(f, a, b);
-  if (std::abs(e.kronrod - e.gauss) <= absTol || depth <= 0) return e.kronrod;
-  const double m = 0.5 * (a + b);
-  if (!(m > a && m < b)) return e.kronrod;  // the interval cannot be split any further
-  return integrate(f, a, m, 0.5 * absTol, depth - 1) + integrate(f, m, b, 0.5 * absTol, depth - 1);
+double integrate(const F& f, double a, double b, double absTol, std::size_t maxPieces = 400) {
+  struct Piece {
+    double lo, hi, value, error, absolute;
+  };
+  auto make = [&f](double lo, double hi) {
+    const KronrodPair e = kronrod15(f, lo, hi);
+    return Piece{lo, hi, e.kronrod, std::abs(e.kronrod - e.gauss), e.absolute};
+  };
+  auto byError = [](const Piece& l, const Piece& r) { return l.error < r.error; };
+  std::vector<Piece> pieces{make(a, b)};
+  for (std::size_t step = 0; step < 2 * maxPieces && pieces.size() < maxPieces; ++step) {
+    double error = 0.0, absolute = 0.0;
+    for (const Piece& p : pieces) {
+      error += p.error;
+      absolute += p.absolute;
+    }
+    if (!std::isfinite(error)) break;  // a non-finite integrand: more pieces will not help
+    if (error <= std::max(absTol, 50.0 * kEps * absolute)) break;
+    std::pop_heap(pieces.begin(), pieces.end(), byError);
+    const Piece worst = pieces.back();
+    const double m = 0.5 * (worst.lo + worst.hi);
+    if (!(m > worst.lo && m < worst.hi)) {  // cannot be split further: accept it as it is
+      pieces.back().error = 0.0;
+      std::push_heap(pieces.begin(), pieces.end(), byError);
+      continue;
+    }
+    pieces.back() = make(worst.lo, m);
+    std::push_heap(pieces.begin(), pieces.end(), byError);
+    pieces.push_back(make(m, worst.hi));
+    std::push_heap(pieces.begin(), pieces.end(), byError);
+  }
+  double value = 0.0;
+  for (const Piece& p : pieces) value += p.value;
+  return value;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -103,8 +153,6 @@ struct ArcTable {
   std::vector<double> cumulative;  // m, arc length from sigma = 0 to each edge (M + 1 values)
 };
 
-class CurveBase;
-
 /// Sigma values in [0, 1), ascending, starting at 0, between which the curve is smooth.
 std::vector<double> breakpointsOf(const ClosedCurve& curve);
 
@@ -133,12 +181,8 @@ ArcTable buildArcTable(const ClosedCurve& curve) {
   const std::size_t panels = table.edges.size() - 1;
   auto f = [&curve](double s) { return speed(curve, s); };
   // A first pass gives the length scale the tolerance of the second is relative to.
-  std::vector<double> rough(panels);
   double roughTotal = 0.0;
-  for (std::size_t j = 0; j < panels; ++j) {
-    rough[j] = kronrod15(f, table.edges[j], table.edges[j + 1]).kronrod;
-    roughTotal += rough[j];
-  }
+  for (std::size_t j = 0; j < panels; ++j) roughTotal += kronrod15(f, table.edges[j], table.edges[j + 1]).kronrod;
   const double tol = 1e-15 * roughTotal / static_cast<double>(panels) + 1e-300;
   table.cumulative.assign(panels + 1, 0.0);
   for (std::size_t j = 0; j < panels; ++j)
@@ -184,12 +228,12 @@ class EllipseCurve final : public CurveBase {
 public:
   EllipseCurve(double a, double b, const Pose& pose) : a_(a), b_(b), pose_(pose) {}
   Vec2 point(double sigma) const override {
-    const double t = kTwoPi * wrapUnit(sigma);
-    return pose_.apply(Vec2(a_ * std::cos(t), b_ * std::sin(t)));
+    const Vec2 u = unitCircle(wrapUnit(sigma));
+    return pose_.apply(Vec2(a_ * u.x(), b_ * u.y()));
   }
   Vec2 tangent(double sigma) const override {
-    const double t = kTwoPi * wrapUnit(sigma);
-    return pose_.applyVector(Vec2(-kTwoPi * a_ * std::sin(t), kTwoPi * b_ * std::cos(t)));
+    const Vec2 u = unitCircle(wrapUnit(sigma));
+    return pose_.applyVector(Vec2(-kTwoPi * a_ * u.y(), kTwoPi * b_ * u.x()));
   }
   double area() const override { return std::numbers::pi * a_ * b_ * pose_.scale * pose_.scale; }
 
@@ -198,12 +242,10 @@ private:
   Pose pose_;
 };
 
-// Curves given in polar form r(theta), theta = 2 pi sigma: c = r (cos, sin),
-// c' = 2 pi (r' (cos, sin) + r (-sin, cos)).
-Vec2 polarPoint(double r, double theta) { return r * Vec2(std::cos(theta), std::sin(theta)); }
-Vec2 polarTangent(double r, double drdTheta, double theta) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return kTwoPi * Vec2(drdTheta * c - r * s, drdTheta * s + r * c);
+// Curves given in polar form r(theta), theta = 2 pi sigma: c = r u with u = (cos, sin),
+// c' = 2 pi (r' u + r (-sin, cos)).
+Vec2 polarTangent(double r, double drdTheta, const Vec2& u) {
+  return kTwoPi * Vec2(drdTheta * u.x() - r * u.y(), drdTheta * u.y() + r * u.x());
 }
 
 // Superellipse |x/a|^n + |y/b|^n = 1 in polar form. The polar angle is the parameter because the
@@ -213,13 +255,13 @@ class SuperellipseCurve final : public CurveBase {
 public:
   SuperellipseCurve(double a, double b, double n, const Pose& pose) : a_(a), b_(b), n_(n), pose_(pose) {}
   Vec2 point(double sigma) const override {
-    const double theta = kTwoPi * wrapUnit(sigma);
-    return pose_.apply(polarPoint(radius(theta), theta));
+    const Vec2 u = unitCircle(wrapUnit(sigma));
+    return pose_.apply(radius(u) * u);
   }
   Vec2 tangent(double sigma) const override {
-    const double theta = kTwoPi * wrapUnit(sigma);
-    const double c = std::cos(theta), s = std::sin(theta);
-    const double r = radius(theta);
+    const Vec2 direction = unitCircle(wrapUnit(sigma));
+    const double c = direction.x(), s = direction.y();
+    const double r = radius(direction);
     // u, v are |cos/a|^n, |sin/b|^n divided by the larger of the two (no overflow for large n);
     // r'/r = (u tan - v cot) / (u + v), each term taken as its limit 0 where its cos or sin is 0.
     const double x = std::abs(c) / a_, y = std::abs(s) / b_;
@@ -228,7 +270,7 @@ public:
     const double termU = c == 0.0 ? 0.0 : u * s / c;
     const double termV = s == 0.0 ? 0.0 : v * c / s;
     const double logSlope = (termU - termV) / (u + v);
-    return pose_.applyVector(polarTangent(r, r * logSlope, theta));
+    return pose_.applyVector(polarTangent(r, r * logSlope, direction));
   }
   /// 4 a b Gamma(1 + 1/n)^2 / Gamma(1 + 2/n), exact.
   double area() const override {
@@ -239,8 +281,8 @@ public:
   std::vector<double> breakpoints() const override { return {0.0, 0.25, 0.5, 0.75}; }
 
 private:
-  double radius(double theta) const {
-    const double x = std::abs(std::cos(theta)) / a_, y = std::abs(std::sin(theta)) / b_;
+  double radius(const Vec2& u) const {
+    const double x = std::abs(u.x()) / a_, y = std::abs(u.y()) / b_;
     const double m = std::max(x, y);
     return 1.0 / (m * std::pow(std::pow(x / m, n_) + std::pow(y / m, n_), 1.0 / n_));
   }
@@ -254,13 +296,13 @@ public:
   StarCurve(double radius, int lobes, double amplitude, const Pose& pose)
       : radius_(radius), lobes_(lobes), amplitude_(amplitude), pose_(pose) {}
   Vec2 point(double sigma) const override {
-    const double theta = kTwoPi * wrapUnit(sigma);
-    return pose_.apply(polarPoint(r(theta), theta));
+    const double s = wrapUnit(sigma);
+    return pose_.apply(r(s) * unitCircle(s));
   }
   Vec2 tangent(double sigma) const override {
-    const double theta = kTwoPi * wrapUnit(sigma);
-    const double dr = -radius_ * amplitude_ * lobes_ * std::sin(lobes_ * theta);
-    return pose_.applyVector(polarTangent(r(theta), dr, theta));
+    const double s = wrapUnit(sigma);
+    const double dr = -radius_ * amplitude_ * lobes_ * unitCircle(wrapUnit(lobes_ * s)).y();
+    return pose_.applyVector(polarTangent(r(s), dr, unitCircle(s)));
   }
   /// (1/2) integral of r^2 dtheta = pi R^2 (1 + A^2 / 2), exact.
   double area() const override {
@@ -269,7 +311,7 @@ public:
   }
 
 private:
-  double r(double theta) const { return radius_ * (1.0 + amplitude_ * std::cos(lobes_ * theta)); }
+  double r(double sigma) const { return radius_ * (1.0 + amplitude_ * unitCircle(wrapUnit(lobes_ * sigma)).x()); }
   double radius_;  // m
   int lobes_;
   double amplitude_;  // dimensionless

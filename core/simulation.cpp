@@ -4,6 +4,7 @@
 #include "core/stiff_integrator.h"
 
 #include <atomic>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -233,6 +234,7 @@ SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenari
   StiffIntegrator::Options options;
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
+  options.setupEveryStep = std::getenv("RHEO_SETUP1") != nullptr;
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
   options.absTol.segment(dynamics->velocityOffset(), 2 * mesh.nodeCount()).setConstant(is.absTolPosition / 1.0);
   const CoupledDynamics* dyn = dynamics.get();
@@ -355,6 +357,7 @@ const std::string& Simulation::message() const { return engine_->message; }
 long Simulation::steps() const { return engine_->integrator->steps(); }
 long Simulation::rhsEvaluations() const { return engine_->integrator->rhsEvaluations(); }
 long Simulation::jacobianEvaluations() const { return engine_->integrator->jacobianEvaluations(); }
+std::string Simulation::integratorStatistics() const { return engine_->integrator->statistics(); }
 RunStatus Simulation::advanceTo(double t) { return engine_->advanceTo(t); }
 void Simulation::requestStop() { engine_->stopRequested = true; }
 const Recording& Simulation::recording() const { return engine_->recording; }

@@ -78,6 +78,8 @@ public:
   /// Integrator statistics: right-hand-side and Jacobian evaluations so far.
   long rhsEvaluations() const;
   long jacobianEvaluations() const;
+  /// The integrator's counters as one line of text.
+  std::string integratorStatistics() const;
   /// Runs to the scenario's end time.
   RunStatus run() { return advanceTo(scenario().integrator.tEnd); }
 

@@ -88,7 +88,8 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   if (CVodeInit(im.mem, &Impl::f, t0, im.y) != CV_SUCCESS || CVodeSVtolerances(im.mem, options.relTol, im.absTol) != CV_SUCCESS ||
       CVodeSetUserData(im.mem, &im) != CV_SUCCESS || CVodeSetLinearSolver(im.mem, im.LS, im.A) != CV_SUCCESS ||
       CVodeSetJacFn(im.mem, &Impl::jac) != CV_SUCCESS || CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
-      CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS)
+      CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS || CVodeSetMaxOrd(im.mem, options.maxOrder) != CV_SUCCESS ||
+      (options.setupEveryStep && CVodeSetLSetupFrequency(im.mem, 1) != CV_SUCCESS))
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }
 
@@ -124,6 +125,23 @@ long StiffIntegrator::rhsEvaluations() const {
   long n = 0;
   CVodeGetNumRhsEvals(impl_->mem, &n);
   return n;
+}
+
+std::string StiffIntegrator::statistics() const {
+  long steps = 0, errFails = 0, convFails = 0, newton = 0, setups = 0;
+  int order = 0;
+  realtype h = 0.0;
+  CVodeGetNumSteps(impl_->mem, &steps);
+  CVodeGetNumErrTestFails(impl_->mem, &errFails);
+  CVodeGetNumNonlinSolvConvFails(impl_->mem, &convFails);
+  CVodeGetNumNonlinSolvIters(impl_->mem, &newton);
+  CVodeGetNumLinSolvSetups(impl_->mem, &setups);
+  CVodeGetLastOrder(impl_->mem, &order);
+  CVodeGetLastStep(impl_->mem, &h);
+  return "steps " + std::to_string(steps) + ", error-test failures " + std::to_string(errFails) +
+         ", convergence failures " + std::to_string(convFails) + ", Newton iterations " + std::to_string(newton) +
+         ", setups " + std::to_string(setups) + ", last order " + std::to_string(order) + ", last step " +
+         std::to_string(h) + " s";
 }
 
 long StiffIntegrator::jacobianEvaluations() const {

@@ -26,6 +26,8 @@ public:
     Vector absTol;          // one per component
     double maxStep = 0.5;   // s
     long maxSteps = 200000; // per advance call
+    int maxOrder = 5;       // BDF order limit (1..5)
+    bool setupEveryStep = false;  // fresh Jacobian and factorisation every step
   };
 
   StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options);
@@ -41,6 +43,8 @@ public:
   long steps() const;
   long rhsEvaluations() const;
   long jacobianEvaluations() const;
+  /// One line of CVODE counters (steps, error-test and convergence failures, Newton iterations, order).
+  std::string statistics() const;
   const std::string& error() const { return error_; }
 
 private:

@@ -75,5 +75,5 @@ set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "shared-mime-info, desktop-file-utils, hicol
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 # `make package_source` must never sweep build trees or the repository's history into a tarball.
 set(CPACK_SOURCE_GENERATOR TXZ)
-set(CPACK_SOURCE_IGNORE_FILES "/\\.git/" "/build/" "/out/" "/fuzz/corpus/")
+set(CPACK_SOURCE_IGNORE_FILES "/[.]git/" "/build/" "/out/" "/fuzz/corpus/")
 include(CPack)

@@ -10,6 +10,7 @@
 # RHEOSHAPE_INSTALL_MODE=prefix: the package is unpacked into a fresh temporary prefix instead
 # (dpkg-deb -x), its programs run from there, and the dpkg -i / dpkg -r steps are skipped.
 # RHEOSHAPE_RUN_TIMEOUT (seconds, default 600) bounds each run of an installed program.
+# shellcheck disable=SC2317  # check, trap and the helpers call functions indirectly
 set -u
 
 if [ $# -ne 1 ]; then
@@ -225,18 +226,25 @@ for exe in "$cli" "$gui"; do
   check "$(basename "$exe") --version prints $version (got '${v}')" test "$v" = "$version"
 done
 
+# has_columns FILE COLUMNS: the header line of FILE is COLUMNS, or COLUMNS followed by more columns.
+has_columns() {
+  local header
+  header=$(head -n 1 "$1" 2>/dev/null)
+  [ "$header" = "$2" ] || [ "${header#"$2",}" != "$header" ]
+}
+
 # check_results WHAT DIR: the four result files of a run (issue 2), with the documented content.
 check_results() {
   local what=$1 dir=$2
   for f in timeseries.csv forces.csv shapes.csv summary.json; do
     check "$what wrote a non-empty $f" test -s "$dir/$f"
   done
-  check "$what: timeseries.csv has the documented header" \
-    test "$(head -n 1 "$dir/timeseries.csv" 2>/dev/null)" = "t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m"
-  check "$what: forces.csv has the documented header" \
-    test "$(head -n 1 "$dir/forces.csv" 2>/dev/null)" = "t_s,contact,angle_deg,fx_N,fy_N,f_N"
-  check "$what: shapes.csv has the documented header" \
-    test "$(head -n 1 "$dir/shapes.csv" 2>/dev/null)" = "kind,index,x_m,y_m"
+  # The documented columns come first; later issues may append columns (pick-and-place adds the pose).
+  check "$what: timeseries.csv starts with the documented columns" \
+    has_columns "$dir/timeseries.csv" "t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m"
+  check "$what: forces.csv starts with the documented columns" \
+    has_columns "$dir/forces.csv" "t_s,contact,angle_deg,fx_N,fy_N,f_N"
+  check "$what: shapes.csv starts with the documented columns" has_columns "$dir/shapes.csv" "kind,index,x_m,y_m"
   check "$what: summary.json says status ok" grep -Eq '"status" *: *"ok"' "$dir/summary.json"
   # The run went to 1 s and not beyond: its last sample lies in [0.9, 1] s.
   local last

@@ -7,6 +7,7 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QSaveFile>
 #include <QSvgGenerator>
 #include <QToolTip>
 #include <QWheelEvent>
@@ -72,23 +73,38 @@ void SceneView::zoomBy(double factor, const QPointF* about) {
   emit viewChanged();
 }
 
-QImage SceneView::renderImage(const QSize& size) const {
-  QImage image(size, QImage::Format_ARGB32_Premultiplied);
+ViewTransform SceneView::viewFor(const QSize& size) const {
+  // Keep the on-screen framing: scale the view about the widget's centre to the new size.
+  ViewTransform view = view_;
+  const double factor =
+      std::min(size.width() / double(std::max(1, width())), size.height() / double(std::max(1, height())));
+  view.pixelsPerMetre *= factor;
+  view.origin = QPointF(size.width() / 2.0, size.height() / 2.0) +
+                (view_.origin - QPointF(width() / 2.0, height() / 2.0)) * factor;
+  return view;
+}
+
+QImage SceneView::renderImage(const QSize& size, double devicePixelRatio) const {
+  QImage image((QSizeF(size) * devicePixelRatio).toSize(), QImage::Format_ARGB32_Premultiplied);
+  image.setDevicePixelRatio(devicePixelRatio);
   image.fill(Qt::white);
   QPainter painter(&image);
   painter.setFont(font());
-  // Keep the on-screen framing: scale the view about the widget's centre to the new size.
-  ViewTransform view = view_;
-  const double factor = std::min(size.width() / double(std::max(1, width())), size.height() / double(std::max(1, height())));
-  view.pixelsPerMetre *= factor;
-  view.origin = QPointF(size.width() / 2.0, size.height() / 2.0) + (view_.origin - QPointF(width() / 2.0, height() / 2.0)) * factor;
-  paintScene(painter, content_, view, QRectF(QPointF(0, 0), QSizeF(size)), layers_);
+  paintScene(painter, content_, viewFor(size), QRectF(QPointF(0, 0), QSizeF(size)), layers_);
   return image;
 }
 
+bool SceneView::savePng(const QString& path, const QSize& size, double devicePixelRatio) const {
+  const QImage image = renderImage(size, devicePixelRatio);
+  QSaveFile file(path);  // atomic: the old file stays until the new one is complete
+  return file.open(QIODevice::WriteOnly) && image.save(&file, "PNG") && file.commit();
+}
+
 bool SceneView::saveSvg(const QString& path, const QSize& size) const {
+  QSaveFile file(path);
+  if (!file.open(QIODevice::WriteOnly)) return false;
   QSvgGenerator generator;
-  generator.setFileName(path);
+  generator.setOutputDevice(&file);
   generator.setSize(size);
   generator.setViewBox(QRect(QPoint(0, 0), size));
   generator.setTitle(QStringLiteral("RheoShape scene"));
@@ -96,12 +112,8 @@ bool SceneView::saveSvg(const QString& path, const QSize& size) const {
   QPainter painter;
   if (!painter.begin(&generator)) return false;
   painter.setFont(font());
-  ViewTransform view = view_;
-  const double factor = std::min(size.width() / double(std::max(1, width())), size.height() / double(std::max(1, height())));
-  view.pixelsPerMetre *= factor;
-  view.origin = QPointF(size.width() / 2.0, size.height() / 2.0) + (view_.origin - QPointF(width() / 2.0, height() / 2.0)) * factor;
-  paintScene(painter, content_, view, QRectF(QPointF(0, 0), QSizeF(size)), layers_);
-  return painter.end();
+  paintScene(painter, content_, viewFor(size), QRectF(QPointF(0, 0), QSizeF(size)), layers_);
+  return painter.end() && file.commit();
 }
 
 void SceneView::paintEvent(QPaintEvent*) {

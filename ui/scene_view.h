@@ -36,9 +36,11 @@ public:
   /// Widget position of a world point (m), for tests and tools.
   QPointF widgetPosition(const Vec2& world) const { return view_.toWidget(world); }
 
-  /// The scene as an image of the given size (the current view, rescaled to fit the new size).
-  QImage renderImage(const QSize& size) const;
-  /// Writes the scene as SVG; false on failure.
+  /// The scene as an image of the given logical size (the current view, rescaled to fit it),
+  /// rendered at devicePixelRatio pixels per logical pixel.
+  QImage renderImage(const QSize& size, double devicePixelRatio = 1.0) const;
+  /// Writes the scene as PNG or SVG (atomically); false on failure.
+  bool savePng(const QString& path, const QSize& size, double devicePixelRatio = 2.0) const;
   bool saveSvg(const QString& path, const QSize& size) const;
 
   QSize sizeHint() const override { return {760, 640}; }
@@ -73,6 +75,7 @@ private:
   int contactAt(const QPointF& pos) const;
   int baseAt(const QPointF& pos) const;
   void zoomBy(double factor, const QPointF* about = nullptr);
+  ViewTransform viewFor(const QSize& size) const;
   void updateHover(const QPointF& pos);
 
   SceneContent content_;

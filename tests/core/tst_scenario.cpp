@@ -106,6 +106,7 @@ void compareScenarios(const Scenario& a, const Scenario& b) {
   QVERIFY(c.robust.lambda == d.robust.lambda);
   QVERIFY(c.robust.massUncertainty == d.robust.massUncertainty);
   QVERIFY(c.robust.tensionUncertainty == d.robust.tensionUncertainty);
+  QVERIFY(c.robust.disturbanceFloor == d.robust.disturbanceFloor);
   QVERIFY(a.planner.weight == b.planner.weight);
   QCOMPARE(a.planner.seedSamples, b.planner.seedSamples);
   QVERIFY(a.planner.tolerance == b.planner.tolerance);
@@ -152,7 +153,7 @@ Scenario everyFieldChanged() {
   s.actuators.elbowSign = -1;
   s.controller.kp = 400.0;
   s.controller.kd = 40.0;
-  s.controller.robust = RobustSpec{true, 250.0, 2.0, 1e-5, 0.25, 2.5};
+  s.controller.robust = RobustSpec{true, 250.0, 2.0, 1e-5, 0.25, 2.5, 0.125};
   s.planner.weight = Vec2(2.0, 0.5);
   s.planner.seedSamples = 360;
   s.planner.tolerance = 1e-10;
@@ -267,6 +268,33 @@ private slots:
     QVERIFY2(second.target.rotation == first.target.rotation, std::to_string(first.target.rotation).c_str());
   }
 
+  // A field added to a scenario struct but not to the file format would silently keep its default
+  // in every file and be lost on save. The sizes below are the fields the format knows (x86-64).
+  void everyStructFieldIsInTheFormat_data() {
+    QTest::addColumn<qulonglong>("actual");
+    QTest::addColumn<qulonglong>("known");
+    constexpr qulonglong d = sizeof(double), v = 16, vec = 24, str = 32;  // Vec2 is 16-aligned
+    QTest::newRow("Material") << qulonglong(sizeof(Material)) << 4 * d;
+    QTest::newRow("ArmParameters") << qulonglong(sizeof(ArmParameters)) << 8 * d;
+    QTest::newRow("RobustSpec") << qulonglong(sizeof(RobustSpec)) << d /* bool, padded */ + 6 * d;
+    QTest::newRow("ControllerSpec") << qulonglong(sizeof(ControllerSpec)) << 2 * d + sizeof(RobustSpec);
+    QTest::newRow("PlannerOptions") << qulonglong(sizeof(PlannerOptions)) << v + d /* int, padded */ + d;
+    QTest::newRow("IntegratorSpec") << qulonglong(sizeof(IntegratorSpec)) << 6 * d;
+    QTest::newRow("GripperSpec") << qulonglong(sizeof(GripperSpec)) << 4 * d + v /* bool, padded */ + 2 * v + v /* double, padded */;
+    QTest::newRow("MeshSpec") << qulonglong(sizeof(MeshSpec)) << d /* int, padded */ + vec + str;
+    QTest::newRow("ActuatorSpec") << qulonglong(sizeof(ActuatorSpec))
+                                  << d /* int */ + d + vec + sizeof(ArmParameters) + d + vec + d /* int */;
+    QTest::newRow("ShapeSpec") << qulonglong(sizeof(ShapeSpec))
+                               << d /* kind */ + 4 * d /* radius, a, b, exponent */ + d /* lobes */ + d /* amplitude */ +
+                                      vec /* points */ + v /* degree, padded to Vec2 */ + v /* center */ + 2 * d;
+  }
+  void everyStructFieldIsInTheFormat() {
+    QFETCH(qulonglong, actual);
+    QFETCH(qulonglong, known);
+    QVERIFY2(actual == known, "the struct changed: add its new field to core/scenario.cpp (read, check, write), "
+                              "docs/scenario-format.md and compareScenarios() here");
+  }
+
   void integersMayBeWrittenAsWholeFloats() {
     const Scenario s = parseScenario(doc(R"("actuators": {"count": 12.0}, "object": {"mesh": {"boundary_nodes": 7.2e1}})"));
     QCOMPARE(s.actuators.count, 12);
@@ -277,6 +305,21 @@ private slots:
     const Scenario s = parseScenario(doc(R"("actuators": {"nodes": [0, 18, 36, 54]})"));
     QCOMPARE(s.actuators.count, 4);
     QVERIFY((s.actuators.nodes == std::vector<int>{0, 18, 36, 54}));
+  }
+
+  // The scenarios shipped in resources/scenarios/ are read by the CLI, the GUI and the benchmarks.
+  void bundledScenariosLoadAndRoundTrip_data() {
+    QTest::addColumn<QString>("path");
+    const QDir folder(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios"));
+    const QStringList files = folder.entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name);
+    if (files.isEmpty()) QTest::newRow("none") << QString();
+    for (const QString& name : files) QTest::newRow(qPrintable(name)) << folder.filePath(name);
+  }
+  void bundledScenariosLoadAndRoundTrip() {
+    QFETCH(QString, path);
+    if (path.isEmpty()) QSKIP("no bundled scenarios yet");
+    const Scenario s = loadScenario(path.toStdString());
+    compareScenarios(parseScenario(scenarioToJson(s)), s);
   }
 
   // ---- errors ---------------------------------------------------------------------------------
@@ -297,6 +340,11 @@ private slots:
     row("only blanks", " \n\t ", "", "empty");
     row("top-level array", "[1, 2]", "", "top level");
     row("top-level string", "\"scenario\"", "", "top level");
+    // The root object and 63 arrays are allowed; the 64th array is refused, at the path of its slot.
+    std::string deepPath = "name";
+    for (int k = 0; k < 63; ++k) deepPath += "[0]";
+    row("nested too deep", doc(R"("name": )" + std::string(100, '[') + std::string(100, ']')), deepPath.c_str(),
+        "nested deeper than 64 levels");
     row("duplicate key", doc(R"("material": {"plant": {"k1_N_per_m": 1, "k1_N_per_m": 2}})"),
         "material.plant.k1_N_per_m", "duplicate key");
     // Format and version.
@@ -424,6 +472,8 @@ private slots:
         "controller.robust.mass_uncertainty", "[0, 1)");
     row("tension uncertainty 11", doc(R"("controller": {"robust": {"tension_uncertainty": 11}})"),
         "controller.robust.tension_uncertainty", "[0, 10]");
+    row("negative disturbance floor", doc(R"("controller": {"robust": {"disturbance_floor_m_per_s2": -1}})"),
+        "controller.robust.disturbance_floor_m_per_s2", "must be >= 0");
     // Planner.
     row("zero weight", doc(R"("planner": {"weight": [1, 0]})"), "planner.weight", "must be > 0");
     row("no seed samples", doc(R"("planner": {"seed_samples": 0})"), "planner.seed_samples", "[1, 100000]");
@@ -743,6 +793,8 @@ private slots:
     const std::string elements8 = R"([[0, 1], [1, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])";
     row("not JSON", "{\"nodes\": [\n", "", "not JSON");
     row("top-level array", "[]", "", "expected a JSON object");
+    row("nested too deep", squareMeshWith("boundary", std::string(40, '[') + std::string(40, ']')), "",
+        "nested deeper than 16 levels");
     row("unknown key", R"({"node": []})", "node", "unknown key");
     row("nodes missing", R"({"elements": [], "boundary": []})", "nodes", "missing");
     row("nodes not an array", squareMeshWith("nodes", "5"), "nodes", "expected an array");

@@ -60,7 +60,7 @@ ShapeSpec posed(ShapeSpec s, const Vec2& center, double rotation, double scale) 
 /// One row per kind (and a few variants): the curves most tests run over.
 void addEveryKind() {
   QTest::addColumn<ShapeSpec>("shape");
-  QTest::addColumn<int>("kinks");  // spans with possible corners (sigma = k/kinks), 0 for smooth curves
+  QTest::addColumn<int>("pieces");  // the curve's pieces join at sigma = k/pieces (knots, corners, cusps); 0: one piece
   QTest::newRow("circle") << rheo::paperCircle() << 0;
   QTest::newRow("ellipse") << rheo::paperEllipse() << 0;
   QTest::newRow("ellipse posed") << posed(rheo::paperEllipse(), Vec2(0.3, -0.2), 0.7, 1.6) << 0;
@@ -71,9 +71,9 @@ void addEveryKind() {
   QTest::newRow("star 5 lobes") << star(5, 0.2) << 0;
   QTest::newRow("star posed") << posed(star(3, 0.5), Vec2(-0.1, 0.05), -1.2, 0.8) << 0;
   QTest::newRow("polygon") << polygon(irregularPoints()) << 6;
-  QTest::newRow("bspline degree 2") << bspline(irregularPoints(), 2) << 0;
-  QTest::newRow("bspline degree 3") << bspline(irregularPoints(), 3) << 0;
-  QTest::newRow("bspline degree 5 posed") << posed(bspline(irregularPoints(), 5), Vec2(1.0, 2.0), 2.0, 3.0) << 0;
+  QTest::newRow("bspline degree 2") << bspline(irregularPoints(), 2) << 6;
+  QTest::newRow("bspline degree 3") << bspline(irregularPoints(), 3) << 6;
+  QTest::newRow("bspline degree 5 posed") << posed(bspline(irregularPoints(), 5), Vec2(1.0, 2.0), 2.0, 3.0) << 6;
 }
 
 double relativeError(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
@@ -81,9 +81,28 @@ double relativeError(double value, double reference) { return std::abs(value - r
 /// Length of the curve between sigma0 and sigma1 by composite Simpson on |c'| (an independent integral).
 double simpsonArc(const rheo::ClosedCurve& curve, double sigma0, double sigma1, int intervals) {
   const double h = (sigma1 - sigma0) / intervals;
-  double sum = curve.tangent(sigma0).norm() + curve.tangent(sigma1 - 1e-15).norm();
+  // The end is taken just inside: at a corner, tangent() belongs to the next edge.
+  double sum = curve.tangent(sigma0).norm() + curve.tangent(sigma1 - 1e-9 * (sigma1 - sigma0)).norm();
   for (int k = 1; k < intervals; ++k) sum += (k % 2 ? 4.0 : 2.0) * curve.tangent(sigma0 + k * h).norm();
   return sum * h / 3.0;
+}
+
+/// Length of the curve between sigma0 and sigma1 as the sum of m chords, Richardson-extrapolated
+/// from m and 2m (independent of tangent(); works where the speed is infinite, at cusps). The chords
+/// crowd towards both ends (cosine spacing), where a cusp would be.
+double chordArc(const rheo::ClosedCurve& curve, double sigma0, double sigma1, int m) {
+  auto chords = [&](int count) {
+    double sum = 0.0;
+    Vec2 previous = curve.point(sigma0);
+    for (int k = 1; k <= count; ++k) {
+      const double u = 0.5 * (1.0 - std::cos(kPi * k / count));
+      const Vec2 next = curve.point(k == count ? sigma1 : sigma0 + (sigma1 - sigma0) * u);
+      sum += (next - previous).norm();
+      previous = next;
+    }
+    return sum;
+  };
+  return (4.0 * chords(2 * m) - chords(m)) / 3.0;
 }
 
 /// Arc length of the ellipse (a cos t, b sin t) from t = 0 to t in [0, pi/2]: a (E(e) - E(pi/2 - t, e)).
@@ -125,21 +144,25 @@ private slots:
     // The paper: the ellipse (a = 0.05, b = 0.032) has 5.03e-3 m^2, the square 0.005 m^2.
     QVERIFY(std::abs(rheo::makeCurve(rheo::paperEllipse())->area() - 5.03e-3) < 5e-6);
     QVERIFY(std::abs(rheo::makeCurve(rheo::paperSquare())->area() - 0.005) < 1e-17);
-    // A cubic through the same control points rounds the corners: much less area (shape.h).
+    // A cubic through the same control points rounds the corners off: integrating the uniform cubic
+    // basis polynomials exactly (rational arithmetic, done once by hand) gives 61 a^2 / 45.
     ShapeSpec cubic = rheo::paperSquare();
     cubic.degree = 3;
     const double cubicArea = rheo::makeCurve(cubic)->area();
     qInfo("cubic B-spline through the square's vertices: %.6g m^2", cubicArea);
-    QVERIFY(cubicArea > 0.0034 && cubicArea < 0.0038);
+    QVERIFY(relativeError(cubicArea, 61.0 * 0.05 * 0.05 / 45.0) < 1e-14);
   }
 
   void areaMatchesDensePolygon_data() { addEveryKind(); }
   void areaMatchesDensePolygon() {
     // The exact formulas (and Green's theorem for B-splines) against an independent shoelace of a
-    // dense sampling; the polygon's own error is O(1/N^2), about 1e-9 here.
+    // dense sampling, Richardson-extrapolated from N and 2N points (the inscribed polygon's error
+    // is O(1/N^2)).
     QFETCH(ShapeSpec, shape);
     const auto curve = rheo::makeCurve(shape);
-    const double dense = rheo::polygonArea(curve->sample(400000));
+    const double coarse = rheo::polygonArea(curve->sample(200000));
+    const double fine = rheo::polygonArea(curve->sample(400000));
+    const double dense = (4.0 * fine - coarse) / 3.0;
     QVERIFY2(relativeError(curve->area(), dense) < 1e-8,
              qPrintable(QString::number(curve->area(), 'g', 15) + " vs " + QString::number(dense, 'g', 15)));
   }
@@ -156,16 +179,16 @@ private slots:
   void tangentMatchesCentralDifference_data() { addEveryKind(); }
   void tangentMatchesCentralDifference() {
     QFETCH(ShapeSpec, shape);
-    QFETCH(int, kinks);
+    QFETCH(int, pieces);
     const auto curve = rheo::makeCurve(shape);
     const double h = 1e-6;
     int checked = 0;
     double worst = 0.0;
     for (int j = 0; j < 97; ++j) {
       const double sigma = (j + 0.3183) / 97.0;
-      if (kinks > 0) {
-        const double u = sigma * kinks;
-        if (std::abs(u - std::round(u)) < 1e-3) continue;  // finite differences straddle a corner
+      if (pieces > 0) {
+        const double u = sigma * pieces;
+        if (std::abs(u - std::round(u)) < 1e-3) continue;  // the differences would straddle a corner
       }
       const Vec2 fd = (curve->point(sigma + h) - curve->point(sigma - h)) / (2.0 * h);
       const Vec2 t = curve->tangent(sigma);
@@ -236,9 +259,13 @@ private slots:
   void resampledArcsAreEqual() {
     // The arcs between consecutive resampled points, by an independent Simpson integral, are L/n.
     QFETCH(ShapeSpec, shape);
-    QFETCH(int, kinks);
-    if (shape.kind == ShapeKind::Superellipse && shape.exponent < 1.0)
-      QSKIP("Simpson cannot integrate the cusp's infinite speed; covered by the dense-polygon check");
+    QFETCH(int, pieces);
+    // At a superellipse's cusps (n < 1) the speed is infinite: Simpson on |c'| cannot be used there,
+    // a sum of chords can.
+    const bool cusps = shape.kind == ShapeKind::Superellipse && shape.exponent < 1.0;
+    auto arcBetween = [&](const rheo::ClosedCurve& c, double from, double to) {
+      return cusps ? chordArc(c, from, to, 4000) : simpsonArc(c, from, to, 2000);
+    };
     const auto curve = rheo::makeCurve(shape);
     const int n = 40;
     const std::vector<double> sigma = curve->arcLengthParameters(n);
@@ -248,20 +275,21 @@ private slots:
       const double s0 = sigma[static_cast<std::size_t>(k)];
       const double s1 = k + 1 < n ? sigma[static_cast<std::size_t>(k) + 1] : 1.0;
       QVERIFY(s1 > s0);
-      // Split the Simpson integral at corners inside the arc.
+      // Split the reference integral where the curve's pieces join.
       double arc = 0.0, from = s0;
-      if (kinks > 0) {
-        for (int c = 1; c <= kinks; ++c) {
-          const double corner = static_cast<double>(c) / kinks;
+      if (pieces > 0) {
+        for (int c = 1; c <= pieces; ++c) {
+          const double corner = static_cast<double>(c) / pieces;
           if (corner > from && corner < s1) {
-            arc += simpsonArc(*curve, from, corner, 2000);
+            arc += arcBetween(*curve, from, corner);
             from = corner;
           }
         }
       }
-      arc += simpsonArc(*curve, from, s1, 2000);
+      arc += arcBetween(*curve, from, s1);
       worst = std::max(worst, std::abs(arc - length / n) / (length / n));
     }
+    qInfo("worst relative arc error %.3g", worst);
     QVERIFY2(worst < 1e-8, qPrintable(QString("worst relative arc error %1").arg(worst)));
   }
 

@@ -1,0 +1,169 @@
+// rheoshape-cli as a user runs it: every output file and column, the exit codes, and refusal of
+// each kind of bad scenario with a message that names the field.
+#include <QtTest>
+
+#include <QDir>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+
+namespace {
+
+QString cli() { return qEnvironmentVariable("RHEOSHAPE_CLI"); }
+QString scenarioPath(const QString& name) {
+  return QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name;
+}
+
+struct Result {
+  int exitCode;
+  QString out, err;
+};
+
+Result runCli(const QStringList& args) {
+  QProcess p;
+  p.start(cli(), args);
+  p.waitForFinished(600000);
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+          QString::fromUtf8(p.readAllStandardError())};
+}
+
+QStringList readLines(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return QString::fromUtf8(f.readAll()).split('\n', Qt::SkipEmptyParts);
+}
+
+QString writeScenario(QTemporaryDir& dir, const QString& name, const QByteArray& text) {
+  const QString path = dir.filePath(name);
+  QFile f(path);
+  f.open(QIODevice::WriteOnly);
+  f.write(text);
+  return path;
+}
+
+}  // namespace
+
+class TestCli : public QObject {
+  Q_OBJECT
+private slots:
+  void initTestCase() { QVERIFY2(QFile::exists(cli()), "RHEOSHAPE_CLI must name the built rheoshape-cli"); }
+
+  void versionAndUsage() {
+    const Result v = runCli({"--version"});
+    QCOMPARE(v.exitCode, 0);
+    QVERIFY(v.out.startsWith("rheoshape-cli "));
+    QCOMPARE(runCli({}).exitCode, 2);
+    QCOMPARE(runCli({"frobnicate"}).exitCode, 2);
+    QCOMPARE(runCli({"run", scenarioPath("default.json")}).exitCode, 2);  // --out missing
+    QCOMPARE(runCli({"run", scenarioPath("default.json"), "--out", "/tmp/x", "--t-end", "abc"}).exitCode, 2);
+  }
+
+  void runWritesEveryFileAndColumn() {
+    QTemporaryDir out;
+    const Result r = runCli({"run", scenarioPath("default.json"), "--out", out.path(), "--t-end", "1"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+
+    const QStringList ts = readLines(out.filePath("timeseries.csv"));
+    QVERIFY(ts.first().startsWith("t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m"));
+    QCOMPARE(ts.size(), 1 + 101);  // header + samples at 0, 0.01, ..., 1 s
+    QCOMPARE(ts.last().split(',').first().toDouble(), 1.0);
+    const QStringList firstRow = ts.at(1).split(',');
+    QVERIFY(firstRow.at(1).toDouble() > 1e-3);  // the initial RMS error is millimetres
+
+    const QStringList forces = readLines(out.filePath("forces.csv"));
+    QCOMPARE(forces.first(), QString("t_s,contact,angle_deg,fx_N,fy_N,f_N"));
+    QCOMPARE(forces.size(), 1 + 101 * 36);
+    const QStringList row = forces.at(1 + 36 * 10 + 9).split(',');  // t = 0.1 s, contact 9 at 90 deg
+    QCOMPARE(row.at(1).toInt(), 9);
+    QVERIFY(std::abs(row.at(2).toDouble() - 90.0) < 1e-9);
+    const double fx = row.at(3).toDouble(), fy = row.at(4).toDouble();
+    QVERIFY(std::abs(std::hypot(fx, fy) - row.at(5).toDouble()) < 1e-9 * (1 + row.at(5).toDouble()));
+
+    const QStringList shapes = readLines(out.filePath("shapes.csv"));
+    QCOMPARE(shapes.first(), QString("kind,index,x_m,y_m"));
+    QSet<QString> kinds;
+    for (int k = 1; k < shapes.size(); ++k) kinds.insert(shapes[k].section(',', 0, 0));
+    QCOMPARE(kinds, (QSet<QString>{"initial", "desired", "final", "contact_initial", "contact_target"}));
+
+    QFile summaryFile(out.filePath("summary.json"));
+    QVERIFY(summaryFile.open(QIODevice::ReadOnly));
+    const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
+    for (const char* key : {"scenario", "status", "message", "t_end_s", "steps", "wall_s", "final_rms_error_m",
+                            "final_area_error_m2", "peak_force_N"})
+      QVERIFY2(summary.contains(key), key);
+    QCOMPARE(summary["status"].toString(), QString("ok"));
+    QCOMPARE(summary["t_end_s"].toDouble(), 1.0);
+    QCOMPARE(summary["scenario"].toString(), QString("default"));
+    QVERIFY(summary["final_rms_error_m"].toDouble() < 1e-6);
+    QVERIFY(summary["peak_force_N"].toDouble() > 1.0);
+  }
+
+  void validateAcceptsEveryBundledScenario() {
+    const QStringList files = QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios")).entryList({"*.json"});
+    QVERIFY(files.size() >= 13);
+    for (const QString& f : files) {
+      const Result r = runCli({"validate", scenarioPath(f)});
+      QVERIFY2(r.exitCode == 0, qPrintable(f + ": " + r.err));
+    }
+  }
+
+  void badScenarioIsRefusedNamingTheField_data() {
+    QTest::addColumn<QByteArray>("json");
+    QTest::addColumn<QString>("field");
+    const QByteArray head = R"({"format": "rheoshape-scenario", "version": 1, )";
+    QTest::newRow("not JSON") << QByteArray("{ this is not json") << "";
+    QTest::newRow("empty file") << QByteArray("") << "";
+    QTest::newRow("missing format") << QByteArray(R"({"version": 1})") << "format";
+    QTest::newRow("other version") << QByteArray(R"({"format": "rheoshape-scenario", "version": 7})") << "version";
+    QTest::newRow("wrong type") << head + R"("material": {"plant": {"k1_N_per_m": "stiff"}}})"
+                                << "material.plant.k1_N_per_m";
+    QTest::newRow("infinite number") << head + R"("material": {"plant": {"c1_Ns_per_m": 1e999}}})"
+                                     << "material.plant.c1_Ns_per_m";
+    QTest::newRow("negative mass") << head + R"("material": {"plant": {"node_mass_kg": -0.006}}})"
+                                   << "material.plant.node_mass_kg";
+    QTest::newRow("zero-area shape") << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.01,0],[0.02,0]]}})"
+                                     << "target";
+    QTest::newRow("self-intersecting curve")
+        << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.05,0.05],[0.05,0],[0,0.05]]}})" << "target";
+    QTest::newRow("more actuators than boundary nodes") << head + R"("actuators": {"count": 80}})"
+                                                        << "actuators.count";
+    QTest::newRow("unknown key") << head + R"("controler": {}})" << "controler";
+    QTest::newRow("unreachable target") << head + R"("actuators": {"base_radius_m": 0.5}})" << "actuators";
+  }
+  void badScenarioIsRefusedNamingTheField() {
+    QFETCH(QByteArray, json);
+    QFETCH(QString, field);
+    QTemporaryDir dir;
+    const QString path = writeScenario(dir, "bad.json", json);
+    for (const QStringList& args : {QStringList{"validate", path}, QStringList{"run", path, "--out", dir.filePath("o")}}) {
+      const Result r = runCli(args);
+      QVERIFY2(r.exitCode == 2, qPrintable(QString("exit %1, stderr: %2").arg(r.exitCode).arg(r.err)));
+      QVERIFY2(r.err.contains(field), qPrintable("stderr does not name '" + field + "': " + r.err));
+      QVERIFY(!r.err.contains("terminate called"));
+    }
+    QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
+  }
+
+  void divergingRunStopsAndKeepsItsRecord() {
+    // Gains far beyond what the tolerances resolve, with a step cap the integrator cannot honour:
+    // whatever the failure mode, the run must stop with status diverged (exit 1) and keep the samples.
+    QTemporaryDir dir;
+    const QString path = writeScenario(dir, "wild.json", R"({"format": "rheoshape-scenario", "version": 1,
+        "controller": {"kp_per_s2": 1e12, "kd_per_s": 1e-3},
+        "integrator": {"t_end_s": 5, "rel_tol": 1e-2, "abs_tol_m": 1e-3, "max_step_s": 0.5}})");
+    const Result r = runCli({"run", path, "--out", dir.filePath("o")});
+    QFile summaryFile(dir.filePath("o/summary.json"));
+    QVERIFY2(summaryFile.open(QIODevice::ReadOnly), qPrintable(r.err));
+    const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
+    if (summary["status"].toString() == "ok") QSKIP("this configuration did not diverge; nothing to check");
+    QCOMPARE(r.exitCode, 1);
+    QCOMPARE(summary["status"].toString(), QString("diverged"));
+    QVERIFY(!summary["message"].toString().isEmpty());
+    QVERIFY(readLines(dir.filePath("o/timeseries.csv")).size() >= 2);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

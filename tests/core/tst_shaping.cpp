@@ -1,0 +1,128 @@
+// The paper's Simulation Set 1 and Task 2 claims, run on the bundled scenario files (the same files
+// the CLI, the GUI's Examples menu and the benchmarks use), and the analytic closed-loop check.
+#include "core/scenario.h"
+#include "core/simulation.h"
+
+#include <QtTest>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+using namespace rheo;
+
+namespace {
+
+Scenario bundled(const QString& name) {
+  return loadScenario((QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
+}
+
+// First time the RMS error stays below the threshold from then on, s (infinity if never).
+double settlingTime(const Recording& r, double threshold) {
+  double t = std::numeric_limits<double>::infinity();
+  for (auto it = r.samples.rbegin(); it != r.samples.rend(); ++it) {
+    if (it->rmsError >= threshold) break;
+    t = it->t;
+  }
+  return t;
+}
+
+const Sample& sampleAt(const Recording& r, double t) {
+  return *std::min_element(r.samples.begin(), r.samples.end(),
+                           [t](const Sample& a, const Sample& b) { return std::abs(a.t - t) < std::abs(b.t - t); });
+}
+
+double totalForce(const Sample& s) {
+  double f = 0.0;
+  for (const auto& c : s.contactForce) f += c.norm();
+  return f;
+}
+
+}  // namespace
+
+class TestShaping : public QObject {
+  Q_OBJECT
+  std::map<QString, double> finalBoundaryError_;  // scenario -> m, filled by set1Claims
+
+private slots:
+  void exactModelFollowsAnalyticErrorDynamics() {
+    // With an exact model every contact error obeys e'' + Kd e' + Kp e = 0 from rest, so
+    // e_i(t) = phi(t) e_i(0) with phi = (l2 exp(l1 t) - l1 exp(l2 t)) / (l2 - l1) and RMS(t) = phi(t) RMS(0).
+    Scenario s = bundled("default.json");
+    s.integrator.tEnd = 2.0;
+    Simulation sim(s);
+    QCOMPARE(sim.run(), RunStatus::Finished);
+    const double kp = s.controller.kp, kd = s.controller.kd;
+    const double disc = std::sqrt(kd * kd - 4 * kp);
+    const double l1 = (-kd + disc) / 2, l2 = (-kd - disc) / 2;  // -13.82, -36.18 1/s
+    QVERIFY(std::abs(l1 + 13.8197) < 1e-3 && std::abs(l2 + 36.1803) < 1e-3);
+    const auto& samples = sim.recording().samples;
+    const double rms0 = samples.front().rmsError;
+    double worst = 0.0;
+    for (const Sample& x : samples) {
+      const double phi = (l2 * std::exp(l1 * x.t) - l1 * std::exp(l2 * x.t)) / (l2 - l1);
+      worst = std::max(worst, std::abs(x.rmsError - phi * rms0));
+    }
+    QVERIFY2(worst < 1e-6 * rms0, qPrintable(QString("worst deviation %1 m of %2 m").arg(worst).arg(rms0)));
+  }
+
+  void set1Claims_data() {
+    QTest::addColumn<QString>("file");
+    for (const char* shape : {"ellipse", "square"})
+      for (int n : {12, 18, 24, 36}) {
+        const QString f = QString("paper-set1-%1-n%2.json").arg(shape).arg(n);
+        QTest::newRow(qPrintable(f)) << f;
+      }
+  }
+  void set1Claims() {
+    QFETCH(QString, file);
+    Simulation sim(bundled(file));
+    QCOMPARE(sim.run(), RunStatus::Finished);
+    const Recording& r = sim.recording();
+    // RMS shape error below 1e-4 m within 0.5 s and at numerical zero (1e-8 m) by 2 s.
+    QVERIFY2(settlingTime(r, 1e-4) <= 0.5, qPrintable(QString::number(settlingTime(r, 1e-4))));
+    QVERIFY2(settlingTime(r, 1e-8) <= 2.0, qPrintable(QString::number(settlingTime(r, 1e-8))));
+    // Contact forces peak early at tens of newtons, then decay as the material relaxes.
+    double peak = 0.0, peakT = 0.0;
+    for (const Sample& x : r.samples)
+      for (const auto& f : x.contactForce)
+        if (f.norm() > peak) peak = f.norm(), peakT = x.t;
+    QVERIFY2(peak >= 10.0 && peak < 100.0, qPrintable(QString::number(peak)));
+    QVERIFY2(peakT < 0.2, qPrintable(QString::number(peakT)));
+    const double f2 = totalForce(sampleAt(r, 2.0)), f20 = totalForce(sampleAt(r, 20.0)), f60 = totalForce(sampleAt(r, 60.0));
+    QVERIFY(f20 < f2 && f60 < f20);
+    QVERIFY2(f60 < 0.1 * f2, qPrintable(QString("%1 vs %2").arg(f60).arg(f2)));
+    finalBoundaryError_[file] = r.samples.back().boundaryError;
+  }
+
+  void boundaryErrorFallsWithMoreActuationPoints() {
+    for (const char* shape : {"ellipse", "square"}) {
+      double previous = std::numeric_limits<double>::infinity();
+      for (int n : {12, 18, 24, 36}) {
+        const QString f = QString("paper-set1-%1-n%2.json").arg(shape).arg(n);
+        QVERIFY2(finalBoundaryError_.count(f), "set1Claims must run first");
+        const double e = finalBoundaryError_[f];
+        QVERIFY2(e < previous, qPrintable(QString("%1: %2 m, not below %3 m").arg(f).arg(e).arg(previous)));
+        previous = e;
+      }
+    }
+  }
+
+  void defaultToleranceAgreesWithATightReference() {
+    // The final shape at the default tolerances against a run at 100x tighter tolerances.
+    Scenario s = bundled("paper-set1-ellipse-n36.json");
+    Simulation loose(s);
+    s.integrator.relTol /= 100;
+    s.integrator.absTolPosition /= 100;
+    Simulation tight(s);
+    QCOMPARE(loose.run(), RunStatus::Finished);
+    QCOMPARE(tight.run(), RunStatus::Finished);
+    const auto a = loose.snapshot().nodes, b = tight.snapshot().nodes;
+    double worst = 0.0;
+    for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
+    QVERIFY2(worst < 1e-6, qPrintable(QString("%1 m").arg(worst)));
+    QVERIFY(tight.steps() > loose.steps());
+  }
+};
+
+QTEST_APPLESS_MAIN(TestShaping)
+#include "tst_shaping.moc"

@@ -1,0 +1,665 @@
+#include "ui/main_window.h"
+
+#include "core/output.h"
+#include "rheoshape/version.h"
+#include "ui/actuator_panel.h"
+#include "ui/parameters_panel.h"
+#include "ui/plots_panel.h"
+#include "ui/recent_files.h"
+#include "ui/replay_bar.h"
+#include "ui/run_controls.h"
+#include "ui/scenario_document.h"
+#include "ui/scenario_edits.h"
+#include "ui/scenario_locator.h"
+#include "ui/scene_view.h"
+#include "ui/shape_editor.h"
+#include "ui/shape_presets.h"
+#include "ui/simulation_controller.h"
+#include "ui/time_series_plot.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSaveFile>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QToolBar>
+#include <QUndoView>
+#include <QVBoxLayout>
+#include <cstdio>
+
+namespace rheo::ui {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setObjectName(QStringLiteral("mainWindow"));
+  document_ = new ScenarioDocument(this);
+  controller_ = new SimulationController(this);
+
+  // Centre: the scene and the replay bar.
+  scene_ = new SceneView;
+  scene_->setObjectName(QStringLiteral("sceneView"));
+  replay_ = new ReplayBar;
+  auto* centre = new QWidget(this);
+  auto* centreLayout = new QVBoxLayout(centre);
+  centreLayout->setContentsMargins(0, 0, 0, 0);
+  centreLayout->setSpacing(0);
+  centreLayout->addWidget(scene_, 1);
+  centreLayout->addWidget(replay_);
+  setCentralWidget(centre);
+
+  // Left: the editors.
+  desiredEditor_ = new ShapeEditor(ShapeEditor::Role::Desired);
+  initialEditor_ = new ShapeEditor(ShapeEditor::Role::Initial);
+  actuators_ = new ActuatorPanel;
+  parameters_ = new ParametersPanel;
+  tabs_ = new QTabWidget;
+  tabs_->setObjectName(QStringLiteral("editorTabs"));
+  const auto scrolled = [](QWidget* w) {
+    auto* scroll = new QScrollArea;
+    scroll->setWidget(w);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    return scroll;
+  };
+  tabs_->addTab(scrolled(desiredEditor_), tr("Desired"));
+  tabs_->addTab(scrolled(initialEditor_), tr("Initial"));
+  tabs_->addTab(scrolled(actuators_), tr("Actuators"));
+  tabs_->addTab(parameters_, tr("Parameters"));
+  auto* editDock = new QDockWidget(tr("Scenario"), this);
+  editDock->setObjectName(QStringLiteral("scenarioDock"));
+  editDock->setWidget(tabs_);
+  editDock->setMinimumWidth(330);
+  addDockWidget(Qt::LeftDockWidgetArea, editDock);
+
+  // Right: the plots.
+  plots_ = new PlotsPanel;
+  auto* plotDock = new QDockWidget(tr("Plots"), this);
+  plotDock->setObjectName(QStringLiteral("plotsDock"));
+  plotDock->setWidget(plots_);
+  plotDock->setMinimumWidth(420);
+  addDockWidget(Qt::RightDockWidgetArea, plotDock);
+
+  // The editing history.
+  auto* historyDock = new QDockWidget(tr("History"), this);
+  historyDock->setObjectName(QStringLiteral("historyDock"));
+  historyDock->setWidget(new QUndoView(document_->undoStack()));
+  addDockWidget(Qt::LeftDockWidgetArea, historyDock);
+  historyDock->hide();
+
+  runControls_ = new RunControls(controller_);
+  previewStatus_ = new QLabel;
+  statusBar()->addPermanentWidget(previewStatus_, 1);
+
+  buildActions();
+  buildMenus();
+  wire();
+  onScenarioChanged();
+  updateTitle();
+  resize(1600, 1000);
+}
+
+MainWindow::~MainWindow() = default;
+
+QMessageBox* MainWindow::errorBox() const { return errorBox_.data(); }
+
+void MainWindow::buildActions() {
+  auto* bar = addToolBar(tr("Run"));
+  bar->setObjectName(QStringLiteral("runToolBar"));
+  bar->setMovable(false);
+  bar->addWidget(runControls_);
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New"), QKeySequence::New, this, &MainWindow::newDocument);
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, &MainWindow::openDialog);
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  examplesMenu_ = file->addMenu(tr("&Examples"));
+  examplesMenu_->setObjectName(QStringLiteral("examplesMenu"));
+  file->addSeparator();
+  file->addAction(tr("&Save"), QKeySequence::Save, this, &MainWindow::save);
+  file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  file->addSeparator();
+  QMenu* exportMenu = file->addMenu(tr("&Export"));
+  exportMenu->addAction(tr("Scene (PNG, SVG)..."), this, &MainWindow::exportSceneDialog);
+  exportMenu->addAction(tr("RMS error plot (PNG, SVG, PDF)..."), this,
+                        [this] { exportPlotDialog(plots_->rmsPlot(), QStringLiteral("rms")); });
+  exportMenu->addAction(tr("Forces plot (PNG, SVG, PDF)..."), this,
+                        [this] { exportPlotDialog(plots_->forcesPlot(), QStringLiteral("forces")); });
+  exportMenu->addAction(tr("Area plot (PNG, SVG, PDF)..."), this,
+                        [this] { exportPlotDialog(plots_->areaPlot(), QStringLiteral("area")); });
+  exportMenu->addAction(tr("Run data (CSV files)..."), this, &MainWindow::exportDataDialog);
+  exportMenu->addSeparator();
+  exportMenu->addAction(tr("Export &all into a folder..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E), this,
+                        &MainWindow::exportAllDialog);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::refreshRecentMenu);
+  connect(examplesMenu_, &QMenu::aboutToShow, this, &MainWindow::refreshExamplesMenu);
+  refreshRecentMenu();
+  refreshExamplesMenu();
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setObjectName(QStringLiteral("undoAction"));
+  QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  redo->setObjectName(QStringLiteral("redoAction"));
+  edit->addAction(undo);
+  edit->addAction(redo);
+
+  viewMenu_ = menuBar()->addMenu(tr("&View"));
+  viewMenu_->addAction(tr("&Fit scene"), QKeySequence(Qt::Key_F), scene_, &SceneView::fitToView);
+  viewMenu_->addAction(tr("Zoom &in"), QKeySequence::ZoomIn, scene_, &SceneView::zoomIn);
+  viewMenu_->addAction(tr("Zoom &out"), QKeySequence::ZoomOut, scene_, &SceneView::zoomOut);
+  viewMenu_->addSeparator();
+  const auto layer = [this](const QString& text, bool SceneLayers::*member) {
+    QAction* a = viewMenu_->addAction(text);
+    a->setCheckable(true);
+    a->setChecked(scene_->layers().*member);
+    connect(a, &QAction::toggled, this, [this, member](bool on) {
+      scene_->layers().*member = on;
+      scene_->update();
+    });
+  };
+  layer(tr("Mesh and tension"), &SceneLayers::mesh);
+  layer(tr("Targets and assignment lines"), &SceneLayers::targets);
+  layer(tr("Arms"), &SceneLayers::arms);
+  layer(tr("Legend"), &SceneLayers::legend);
+  layer(tr("Scale bar"), &SceneLayers::scaleBar);
+  viewMenu_->addSeparator();
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) viewMenu_->addAction(dock->toggleViewAction());
+
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  run->addAction(runControls_->runAction());
+  run->addAction(runControls_->pauseAction());
+  run->addAction(runControls_->stepAction());
+  run->addAction(runControls_->resetAction());
+  run->addSeparator();
+  run->addAction(tr("Clear earlier runs from the plots"), plots_, &PlotsPanel::clearEarlierRuns);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About RheoShape"), this, [this] {
+    QMessageBox::about(this, tr("About RheoShape"),
+                       tr("<h3>RheoShape %1</h3><p>Shape control of rheological (dough-like) objects by several "
+                          "planar 2-link robot arms: a three-element mass-spring-damper network, an optimisation "
+                          "planner for the contact targets and a computed-torque controller with an optional robust "
+                          "outer loop.</p>")
+                           .arg(QString::fromLatin1(rheo::kVersion)));
+  });
+}
+
+void MainWindow::wire() {
+  connect(document_, &ScenarioDocument::scenarioChanged, this, &MainWindow::onScenarioChanged);
+  connect(document_, &ScenarioDocument::dirtyChanged, this, &MainWindow::updateTitle);
+  connect(document_, &ScenarioDocument::fileNameChanged, this, &MainWindow::updateTitle);
+
+  const auto editShape = [this](bool desired) {
+    return [this, desired](const ShapeSpec& spec, const QString& description, int mergeId) {
+      Scenario next = document_->scenario();
+      (desired ? next.target : next.initialShape) = spec;
+      document_->edit(next, description, mergeId);
+    };
+  };
+  connect(desiredEditor_, &ShapeEditor::shapeEdited, this, editShape(true));
+  connect(initialEditor_, &ShapeEditor::shapeEdited, this, editShape(false));
+  connect(actuators_, &ActuatorPanel::scenarioEdited, document_, &ScenarioDocument::edit);
+  connect(parameters_, &ParametersPanel::scenarioEdited, document_, &ScenarioDocument::edit);
+  connect(tabs_, &QTabWidget::currentChanged, this, &MainWindow::rebuildSceneContent);
+
+  // Edits made in the scene.
+  connect(scene_, &SceneView::controlPointMoved, this, [this](int index, const Vec2& position, int gesture) {
+    const bool desired = tabs_->currentIndex() != 1;
+    Scenario next = document_->scenario();
+    ShapeSpec& spec = desired ? next.target : next.initialShape;
+    spec = withControlPointMoved(spec, index, position);
+    document_->edit(next, desired ? tr("Move desired control point") : tr("Move initial control point"), gesture);
+  });
+  connect(scene_, &SceneView::actuatorMoved, this, [this](int contact, int node, int gesture) {
+    const PlanPreview& preview = document_->preview();
+    document_->edit(withActuatorMoved(document_->scenario(), preview.mesh, preview.contacts, contact, node),
+                    tr("Move actuator %1").arg(contact), gesture);
+  });
+  connect(scene_, &SceneView::baseMoved, this, [this](int contact, const Vec2& position, int gesture) {
+    document_->edit(withBaseMoved(document_->scenario(), document_->preview().contacts, contact, position),
+                    tr("Move arm base %1").arg(contact), gesture);
+  });
+  connect(scene_, &SceneView::contactClicked, this,
+          [this](int contact) { plots_->togglePick(contact, controller_->recording().samples); });
+  connect(plots_, &PlotsPanel::pickedContactsChanged, this,
+          [this] { scene_->setPickedContacts(plots_->pickedColors()); });
+  connect(plots_, &PlotsPanel::exportPlotRequested, this, [this](TimeSeriesPlot* plot) {
+    exportPlotDialog(plot, plot == plots_->rmsPlot() ? QStringLiteral("rms")
+                           : plot == plots_->forcesPlot() ? QStringLiteral("forces")
+                                                          : QStringLiteral("area"));
+  });
+  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()})
+    connect(plot, &TimeSeriesPlot::hoverReadoutChanged, this,
+            [this](const QString& text) { statusBar()->showMessage(text, 4000); });
+
+  // The run.
+  connect(runControls_->resetAction(), &QAction::triggered, this, [this] {
+    replay_->goLive();
+    controller_->load(document_->scenario());
+  });
+  connect(controller_, &SimulationController::loaded, this, &MainWindow::onRunLoaded);
+  connect(controller_, &SimulationController::loadFailed, this, [this](const QString& message) {
+    plots_->startRun({}, currentRunLabel_);
+    statusBar()->showMessage(tr("The run cannot start: %1").arg(message));
+    showState();
+  });
+  connect(controller_, &SimulationController::progressed, this, &MainWindow::onProgress);
+  connect(controller_, &SimulationController::stateChanged, this, &MainWindow::onStateChanged);
+  connect(replay_, &ReplayBar::frameSelected, this, &MainWindow::showFrame);
+  connect(replay_, &ReplayBar::liveSelected, this, [this] {
+    plots_->setCursorTime(std::nullopt);
+    showState();
+  });
+}
+
+void MainWindow::onScenarioChanged() {
+  refreshEditors();
+  rebuildSceneContent();
+  updatePreviewStatus();
+  // A changed scenario is a new run; the old one stays in the plots (onRunLoaded).
+  replay_->goLive();
+  controller_->load(document_->scenario());
+}
+
+void MainWindow::refreshEditors() {
+  const Scenario& s = document_->scenario();
+  const PlanPreview& preview = document_->preview();
+  desiredEditor_->setShape(s.target, preview.initialArea);
+  initialEditor_->setShape(s.initialShape, preview.initialArea);
+  actuators_->setScenario(s, preview);
+  parameters_->setScenario(s);
+}
+
+void MainWindow::rebuildSceneContent() {
+  const Scenario& s = document_->scenario();
+  const PlanPreview& preview = document_->preview();
+  SceneContent content;
+  content.mesh = preview.mesh;
+  content.contacts = preview.contacts;
+  content.arm = s.actuators.arm;
+  content.elbowSign = s.actuators.elbowSign;
+  content.nodes = preview.rest.nodes;
+  content.tension = preview.rest.tension;
+  content.armAngles = preview.rest.armAngles;
+  content.initialOutline = outlineOf(s.initialShape, 360);
+  content.desiredOutline = outlineOf(s.target, 720);
+  const int tab = tabs_->currentIndex();
+  if (tab == 0) content.controlPoints = posedControlPoints(s.target);
+  if (tab == 1) content.controlPoints = posedControlPoints(s.initialShape);
+  content.editingDesired = tab != 1;
+  content.pickedContacts = scene_->content().pickedContacts;
+  content.caption = QStringLiteral("%1   t = 0 s").arg(QString::fromStdString(s.name));
+  content.error = preview.error;
+  scene_->setContent(std::move(content));
+  // The live state, when the run of this scenario has already moved on.
+  if (controller_->time() > 0.0 && !replay_->currentFrame()) showState();
+}
+
+QString MainWindow::runLabel() const {
+  const Scenario& s = controller_->scenario();
+  const int count = s.actuators.nodes.empty() ? s.actuators.count : static_cast<int>(s.actuators.nodes.size());
+  return tr("#%1 %2 act. %3").arg(runCounter_).arg(count).arg(presetName(presetOf(s.target)).toLower());
+}
+
+void MainWindow::onRunLoaded() {
+  ++runCounter_;
+  plots_->startRun(document_->preview().contacts, currentRunLabel_);
+  currentRunLabel_ = runLabel();
+  scene_->setPickedContacts(plots_->pickedColors());
+}
+
+void MainWindow::onProgress() {
+  plots_->update(controller_->recording().samples);
+  replay_->setFrames(&controller_->recording().frames, !controller_->isRunning());
+  if (!replay_->currentFrame()) showState();
+}
+
+void MainWindow::onStateChanged() {
+  const bool running = controller_->isRunning();
+  if (running) replay_->goLive();
+  replay_->setFrames(&controller_->recording().frames, !running);
+  scene_->setEditingEnabled(!running);
+  if (controller_->state() == SimulationController::State::Failed && !controller_->message().isEmpty())
+    statusBar()->showMessage(tr("Run stopped: %1").arg(controller_->message()));
+}
+
+void MainWindow::showState() {
+  const Snapshot& snapshot = controller_->snapshot();
+  const QString caption = QStringLiteral("%1   t = %2 s")
+                              .arg(QString::fromStdString(controller_->scenario().name))
+                              .arg(snapshot.t, 0, 'f', 2);
+  if (snapshot.nodes.empty()) {
+    const Snapshot& rest = document_->preview().rest;
+    scene_->setState(rest.nodes, rest.tension, rest.armAngles, 0.0, caption);
+    return;
+  }
+  scene_->setState(snapshot.nodes, snapshot.tension, snapshot.armAngles, snapshot.t, caption);
+}
+
+void MainWindow::showFrame(int index) {
+  const auto& frames = controller_->recording().frames;
+  if (index < 0 || index >= static_cast<int>(frames.size())) return;
+  const Frame& frame = frames[static_cast<std::size_t>(index)];
+  std::vector<Vec2> nodes(frame.nodes.size() / 2);
+  for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i] = Vec2(frame.nodes[2 * i], frame.nodes[2 * i + 1]);
+  const std::vector<double> tension(frame.tension.begin(), frame.tension.end());
+  std::vector<Eigen::Vector2d> angles(frame.armAngles.size() / 2);
+  for (std::size_t i = 0; i < angles.size(); ++i)
+    angles[i] = Eigen::Vector2d(frame.armAngles[2 * i], frame.armAngles[2 * i + 1]);
+  scene_->setState(nodes, tension, angles, frame.t,
+                   tr("%1   replay t = %2 s").arg(QString::fromStdString(controller_->scenario().name)).arg(frame.t, 0, 'f', 2));
+  plots_->setCursorTime(frame.t);
+}
+
+void MainWindow::updatePreviewStatus() {
+  const PlanPreview& preview = document_->preview();
+  if (!preview.valid()) {
+    previewStatus_->setStyleSheet(QStringLiteral("color: #b00000;"));
+    previewStatus_->setText(tr("Cannot build this scenario: %1").arg(preview.error));
+    return;
+  }
+  previewStatus_->setStyleSheet(preview.unreachableCount ? QStringLiteral("color: #b00000;") : QString());
+  previewStatus_->setText(tr("%1 nodes, %2 elements, %3 contacts%4; desired area %5 mm\u00b2, object %6 mm\u00b2")
+                              .arg(preview.mesh.nodeCount())
+                              .arg(preview.mesh.elementCount())
+                              .arg(preview.contacts.size())
+                              .arg(preview.unreachableCount ? tr(" (%1 unreachable)").arg(preview.unreachableCount)
+                                                            : QString())
+                              .arg(preview.desiredArea * 1e6, 0, 'f', 1)
+                              .arg(preview.initialArea * 1e6, 0, 'f', 1));
+}
+
+void MainWindow::updateTitle() {
+  const QString name = document_->fileName().isEmpty()
+                           ? (exampleDocument_ ? tr("%1 (example)").arg(QString::fromStdString(document_->scenario().name))
+                                               : tr("Untitled"))
+                           : QFileInfo(document_->fileName()).fileName();
+  setWindowTitle(tr("%1[*] - RheoShape").arg(name));
+  setWindowModified(document_->isDirty());
+}
+
+// ---- files --------------------------------------------------------------------------------------
+
+bool MainWindow::maybeSave() {
+  if (!document_->isDirty() || !interactive_) return true;
+  const auto answer = QMessageBox::warning(this, tr("Unsaved changes"),
+                                           tr("The scenario has unsaved changes. Save them first?"),
+                                           QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Save) return save();
+  return answer == QMessageBox::Discard;
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+  lastError_ = text;
+  if (!interactive_) {
+    std::fprintf(stderr, "rheoshape: %s\n", text.toLocal8Bit().constData());
+    return;
+  }
+  // Not modal: the window stays usable, and tests can read the box.
+  if (errorBox_) errorBox_->deleteLater();
+  errorBox_ = new QMessageBox(QMessageBox::Critical, title, text, QMessageBox::Ok, this);
+  errorBox_->setObjectName(QStringLiteral("errorBox"));
+  errorBox_->setAttribute(Qt::WA_DeleteOnClose);
+  errorBox_->open();
+}
+
+bool MainWindow::openFile(const QString& path, bool askToSave) {
+  Scenario scenario;
+  try {
+    // Parse first: a broken file must not cost the user the current scenario, nor a prompt.
+    scenario = loadScenario(QFile::encodeName(path).toStdString());
+  } catch (const ScenarioError& e) {
+    showError(tr("Cannot open scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    return false;
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    return false;
+  }
+  if (askToSave && !maybeSave()) return false;
+  exampleDocument_ = false;
+  document_->reset(scenario, QFileInfo(path).absoluteFilePath());
+  addRecentFile(path);
+  QSettings().setValue(QStringLiteral("folders/scenarios"), QFileInfo(path).absolutePath());
+  scene_->fitToView();
+  statusBar()->showMessage(tr("Opened %1").arg(QDir::toNativeSeparators(path)), 4000);
+  return true;
+}
+
+bool MainWindow::openExample(const QString& path) {
+  if (!openFile(path)) return false;
+  // An example is a template: saving asks for a new file instead of writing into the install.
+  exampleDocument_ = true;
+  document_->markSaved(QString());
+  updateTitle();
+  return true;
+}
+
+void MainWindow::openDefaultScenario() {
+  const QString path = defaultScenarioFile();
+  if (!path.isEmpty() && openExample(path)) return;
+  exampleDocument_ = false;
+  document_->reset(Scenario{}, QString());
+  scene_->fitToView();
+}
+
+void MainWindow::newDocument() {
+  if (!maybeSave()) return;
+  exampleDocument_ = false;
+  document_->reset(Scenario{}, QString());
+  scene_->fitToView();
+}
+
+void MainWindow::openDialog() {
+  QSettings settings;
+  const QString start = settings.value(QStringLiteral("folders/scenarios"), scenarioDirectory()).toString();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), start,
+                                                    tr("Scenario files (*.json);;All files (*)"));
+  if (!path.isEmpty()) openFile(path);
+}
+
+bool MainWindow::saveTo(const QString& path) {
+  try {
+    saveScenario(document_->scenario(), QFile::encodeName(path).toStdString());
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    return false;
+  }
+  exampleDocument_ = false;
+  document_->markSaved(QFileInfo(path).absoluteFilePath());
+  addRecentFile(path);
+  QSettings().setValue(QStringLiteral("folders/scenarios"), QFileInfo(path).absolutePath());
+  statusBar()->showMessage(tr("Saved %1").arg(QDir::toNativeSeparators(path)), 4000);
+  updateTitle();
+  return true;
+}
+
+bool MainWindow::save() {
+  if (document_->fileName().isEmpty()) return saveAs();
+  return saveTo(document_->fileName());
+}
+
+bool MainWindow::saveAs() {
+  QSettings settings;
+  QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"),
+                                              settings.value(QStringLiteral("folders/scenarios"), QDir::homePath()).toString(),
+                                              tr("Scenario files (*.json)"));
+  if (path.isEmpty()) return false;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".json");
+  return saveTo(path);
+}
+
+void MainWindow::refreshRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = recentFiles();
+  for (const QString& path : files) {
+    QAction* a = recentMenu_->addAction(QFileInfo(path).fileName(), this, [this, path] { openFile(path); });
+    a->setToolTip(path);
+    a->setEnabled(QFileInfo::exists(path));
+  }
+  if (files.isEmpty()) recentMenu_->addAction(tr("(none)"))->setEnabled(false);
+  recentMenu_->addSeparator();
+  recentMenu_->addAction(tr("Clear list"), this, [] { clearRecentFiles(); });
+}
+
+void MainWindow::refreshExamplesMenu() {
+  examplesMenu_->clear();
+  const QStringList files = exampleScenarioFiles();
+  for (const QString& path : files) {
+    QString title = QFileInfo(path).completeBaseName();
+    try {
+      title = QStringLiteral("%1  (%2)").arg(QString::fromStdString(loadScenario(QFile::encodeName(path).toStdString()).name),
+                                             QFileInfo(path).fileName());
+    } catch (const std::exception&) {
+      title += tr("  (invalid)");
+    }
+    examplesMenu_->addAction(title, this, [this, path] { openExample(path); });
+  }
+  if (files.isEmpty())
+    examplesMenu_->addAction(tr("(no scenario folder: set RHEOSHAPE_SCENARIO_DIR)"))->setEnabled(false);
+}
+
+// ---- export -------------------------------------------------------------------------------------
+
+QString MainWindow::exportFolder() const {
+  return QSettings().value(QStringLiteral("folders/export"), QDir::homePath()).toString();
+}
+
+void MainWindow::rememberExportFolder(const QString& dir) const {
+  QSettings().setValue(QStringLiteral("folders/export"), dir);
+}
+
+QString MainWindow::exportRunData(const QString& dir) {
+  QString error;
+  const RunInfo info = controller_->runInfo();
+  const bool have = controller_->withSimulation([&](const Simulation& sim) {
+    try {
+      writeRunOutputs(sim, info, QFile::encodeName(dir).toStdString());
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+  });
+  if (!have) return tr("there is no run to export (%1)").arg(controller_->message());
+  return error;
+}
+
+QStringList MainWindow::exportedPictureNames() {
+  return {QStringLiteral("window.png"), QStringLiteral("scene.png"),  QStringLiteral("scene.svg"),
+          QStringLiteral("rms.png"),    QStringLiteral("rms.svg"),    QStringLiteral("rms.pdf"),
+          QStringLiteral("forces.png"), QStringLiteral("forces.svg"), QStringLiteral("forces.pdf"),
+          QStringLiteral("area.png"),   QStringLiteral("area.svg"),   QStringLiteral("area.pdf")};
+}
+
+QStringList MainWindow::exportAll(const QString& dir) {
+  QStringList errors;
+  if (!QDir().mkpath(dir)) return {tr("cannot create the folder %1").arg(dir)};
+  const QDir out(dir);
+  const auto check = [&](bool ok, const QString& name) {
+    if (!ok) errors << tr("cannot write %1").arg(out.filePath(name));
+  };
+  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()}) plot->refreshNow();
+  {
+    const QPixmap window = grab();
+    QSaveFile file(out.filePath(QStringLiteral("window.png")));
+    check(file.open(QIODevice::WriteOnly) && window.save(&file, "PNG") && file.commit(), QStringLiteral("window.png"));
+  }
+  const QSize sceneSize = scene_->size();
+  check(scene_->savePng(out.filePath(QStringLiteral("scene.png")), sceneSize), QStringLiteral("scene.png"));
+  check(scene_->saveSvg(out.filePath(QStringLiteral("scene.svg")), sceneSize), QStringLiteral("scene.svg"));
+  const std::pair<TimeSeriesPlot*, QString> plots[] = {{plots_->rmsPlot(), QStringLiteral("rms")},
+                                                       {plots_->forcesPlot(), QStringLiteral("forces")},
+                                                       {plots_->areaPlot(), QStringLiteral("area")}};
+  for (const auto& [plot, base] : plots) {
+    check(plot->savePng(out.filePath(base + QStringLiteral(".png"))), base + QStringLiteral(".png"));
+    check(plot->saveSvg(out.filePath(base + QStringLiteral(".svg"))), base + QStringLiteral(".svg"));
+    check(plot->savePdf(out.filePath(base + QStringLiteral(".pdf"))), base + QStringLiteral(".pdf"));
+  }
+  if (const QString error = exportRunData(dir); !error.isEmpty()) errors << error;
+  return errors;
+}
+
+void MainWindow::exportSceneDialog() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export scene"), QDir(exportFolder()).filePath(QStringLiteral("scene.png")),
+                                              tr("PNG image (*.png);;SVG drawing (*.svg)"));
+  if (path.isEmpty()) return;
+  rememberExportFolder(QFileInfo(path).absolutePath());
+  const bool svg = path.endsWith(QStringLiteral(".svg"), Qt::CaseInsensitive);
+  if (!svg && !path.endsWith(QStringLiteral(".png"), Qt::CaseInsensitive)) path += QStringLiteral(".png");
+  const bool ok = svg ? scene_->saveSvg(path, scene_->size()) : scene_->savePng(path, scene_->size());
+  if (!ok) showError(tr("Export scene"), tr("Cannot write %1").arg(path));
+}
+
+void MainWindow::exportPlotDialog(TimeSeriesPlot* plot, const QString& baseName) {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QDir(exportFolder()).filePath(baseName + QStringLiteral(".png")),
+                                              tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"));
+  if (path.isEmpty()) return;
+  rememberExportFolder(QFileInfo(path).absolutePath());
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  bool ok = false;
+  if (suffix == QStringLiteral("svg")) ok = plot->saveSvg(path);
+  else if (suffix == QStringLiteral("pdf")) ok = plot->savePdf(path);
+  else ok = plot->savePng(suffix == QStringLiteral("png") ? path : path + QStringLiteral(".png"));
+  if (!ok) showError(tr("Export plot"), tr("Cannot write %1").arg(path));
+}
+
+void MainWindow::exportDataDialog() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Export run data into"), exportFolder());
+  if (dir.isEmpty()) return;
+  rememberExportFolder(dir);
+  if (const QString error = exportRunData(dir); !error.isEmpty()) showError(tr("Export run data"), error);
+  else statusBar()->showMessage(tr("Wrote timeseries.csv, forces.csv, shapes.csv and summary.json into %1").arg(dir), 5000);
+}
+
+void MainWindow::exportAllDialog() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Export everything into"), exportFolder());
+  if (dir.isEmpty()) return;
+  rememberExportFolder(dir);
+  const QStringList errors = exportAll(dir);
+  if (!errors.isEmpty()) showError(tr("Export all"), errors.join(QLatin1Char('\n')));
+  else statusBar()->showMessage(tr("Exported pictures and data into %1").arg(dir), 5000);
+}
+
+// ---- settings -----------------------------------------------------------------------------------
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  const QVariant speed = settings.value(QStringLiteral("run/speedPosition"));
+  if (speed.isValid()) runControls_->speedSlider()->setValue(speed.toInt());
+  plots_->setRmsLogarithmic(settings.value(QStringLiteral("plots/rmsLog"), false).toBool());
+}
+
+void MainWindow::saveSettings() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  settings.setValue(QStringLiteral("run/speedPosition"), runControls_->speedSlider()->value());
+  settings.setValue(QStringLiteral("plots/rmsLog"), plots_->rmsPlot()->isLogarithmic());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!maybeSave()) {
+    event->ignore();
+    return;
+  }
+  controller_->pause();
+  if (interactive_) saveSettings();
+  event->accept();
+}
+
+}  // namespace rheo::ui

@@ -1,0 +1,134 @@
+#pragma once
+// The application window: the scene in the centre with the replay bar under it, the editors
+// (desired shape, initial shape, actuators, parameters) docked left, the live plots docked right,
+// run controls in the tool bar. It owns the document and the run, and wires them: every editor
+// emits an edit -> the document pushes an undoable command -> scenarioChanged -> the editors, the
+// scene and a fresh run (the previous one is kept in the plots) follow.
+#include "core/scenario.h"
+
+#include <QMainWindow>
+#include <QPointer>
+#include <QStringList>
+
+class QMenu;
+class QMessageBox;
+class QTabWidget;
+class QLabel;
+
+namespace rheo::ui {
+
+class ActuatorPanel;
+class ParametersPanel;
+class PlotsPanel;
+class ReplayBar;
+class RunControls;
+class ScenarioDocument;
+class SceneView;
+class ShapeEditor;
+class SimulationController;
+class TimeSeriesPlot;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  ScenarioDocument* document() const { return document_; }
+  SimulationController* controller() const { return controller_; }
+  SceneView* sceneView() const { return scene_; }
+  PlotsPanel* plots() const { return plots_; }
+  ShapeEditor* desiredEditor() const { return desiredEditor_; }
+  ShapeEditor* initialEditor() const { return initialEditor_; }
+  ActuatorPanel* actuatorPanel() const { return actuators_; }
+  ParametersPanel* parametersPanel() const { return parameters_; }
+  RunControls* runControls() const { return runControls_; }
+  ReplayBar* replayBar() const { return replay_; }
+  QTabWidget* editorTabs() const { return tabs_; }
+
+  /// Opens a scenario file. A file that cannot be read or parsed shows the ScenarioError message
+  /// (which names the field) and leaves the current scenario as it was. askToSave: prompt first
+  /// when the current one has unsaved changes.
+  bool openFile(const QString& path, bool askToSave = true);
+  /// Opens a bundled example as a new, untitled document.
+  bool openExample(const QString& path);
+  /// Saves the scenario to path atomically; false (and an error shown) on failure.
+  bool saveTo(const QString& path);
+  void newDocument();
+  /// Starts the window on the bundled default scenario (a default-constructed one if missing).
+  void openDefaultScenario();
+
+  /// The last error shown to the user (empty if none) and the box it is shown in.
+  QString lastError() const { return lastError_; }
+  QMessageBox* errorBox() const;
+  /// Without interaction (headless export): errors go to stderr, no dialogs or prompts.
+  void setInteractive(bool on) { interactive_ = on; }
+
+  /// Writes the run's CSV files (rheo::writeRunOutputs) into dir; the error text or empty.
+  QString exportRunData(const QString& dir);
+  /// Writes window.png, scene.png/.svg, rms/forces/area .png/.svg/.pdf and the CSV files into dir.
+  /// Returns the errors (empty when everything was written).
+  QStringList exportAll(const QString& dir);
+  /// The files exportAll writes, besides the CSV files of writeRunOutputs.
+  static QStringList exportedPictureNames();
+
+  void restoreSettings();
+  void saveSettings() const;
+
+protected:
+  void closeEvent(QCloseEvent* event) override;
+
+private:
+  void buildActions();
+  void buildMenus();
+  void wire();
+  void onScenarioChanged();
+  void refreshEditors();
+  void rebuildSceneContent();
+  void onRunLoaded();
+  void onProgress();
+  void onStateChanged();
+  void showState();
+  void showFrame(int index);
+  void refreshRecentMenu();
+  void refreshExamplesMenu();
+  void updateTitle();
+  void updatePreviewStatus();
+  bool maybeSave();
+  bool save();
+  bool saveAs();
+  void openDialog();
+  void exportSceneDialog();
+  void exportPlotDialog(TimeSeriesPlot* plot, const QString& baseName);
+  void exportDataDialog();
+  void exportAllDialog();
+  void showError(const QString& title, const QString& text);
+  QString runLabel() const;
+  QString exportFolder() const;
+  void rememberExportFolder(const QString& dir) const;
+
+  ScenarioDocument* document_ = nullptr;
+  SimulationController* controller_ = nullptr;
+  SceneView* scene_ = nullptr;
+  ReplayBar* replay_ = nullptr;
+  PlotsPanel* plots_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  ShapeEditor* desiredEditor_ = nullptr;
+  ShapeEditor* initialEditor_ = nullptr;
+  ActuatorPanel* actuators_ = nullptr;
+  ParametersPanel* parameters_ = nullptr;
+  RunControls* runControls_ = nullptr;
+  QLabel* previewStatus_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* examplesMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+  QPointer<QMessageBox> errorBox_;
+  QString lastError_;
+  QString currentRunLabel_;
+  int runCounter_ = 0;
+  bool interactive_ = true;
+  bool exampleDocument_ = false;
+};
+
+}  // namespace rheo::ui

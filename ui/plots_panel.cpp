@@ -1,0 +1,177 @@
+#include "ui/plots_panel.h"
+
+#include "ui/time_series_plot.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QSplitter>
+#include <QVBoxLayout>
+#include <algorithm>
+
+namespace rheo::ui {
+
+namespace {
+const QColor kPickPalette[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44),
+                               QColor(148, 103, 189), QColor(255, 127, 14), QColor(23, 190, 207),
+                               QColor(140, 86, 75),  QColor(227, 119, 194)};
+const QColor kRmsColor(31, 119, 180);
+const QColor kAreaColor(44, 120, 44);
+QString forceKey(int c) { return QStringLiteral("force:%1").arg(c); }
+}  // namespace
+
+PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
+  rms_ = new TimeSeriesPlot(tr("RMS shape error at the actuation points"), tr("RMS error e (m)"), true, this);
+  forces_ = new TimeSeriesPlot(tr("Contact forces"), tr("force (N)"), false, this);
+  area_ = new TimeSeriesPlot(tr("Area dissimilarity |A \u2212 A_d|"), tr("area (m\u00b2)"), false, this);
+  rms_->setObjectName(QStringLiteral("rmsPlot"));
+  forces_->setObjectName(QStringLiteral("forcesPlot"));
+  area_->setObjectName(QStringLiteral("areaPlot"));
+  for (TimeSeriesPlot* plot : {rms_, forces_, area_})
+    connect(plot, &TimeSeriesPlot::exportRequested, this, &PlotsPanel::exportPlotRequested);
+
+  logBox_ = new QCheckBox(tr("Log RMS axis"), this);
+  logBox_->setObjectName(QStringLiteral("rmsLogBox"));
+  logBox_->setToolTip(tr("Show the RMS error on a logarithmic axis (L in the plot)"));
+  connect(logBox_, &QCheckBox::toggled, rms_, &TimeSeriesPlot::setLogarithmic);
+  connect(rms_, &TimeSeriesPlot::logarithmicChanged, logBox_, [this](bool on) {
+    const QSignalBlocker block(logBox_);
+    logBox_->setChecked(on);
+  });
+  componentBox_ = new QComboBox(this);
+  componentBox_->setObjectName(QStringLiteral("forceComponentBox"));
+  componentBox_->addItem(tr("|F|"), int(ForceComponent::Magnitude));
+  componentBox_->addItem(tr("Fx"), int(ForceComponent::X));
+  componentBox_->addItem(tr("Fy"), int(ForceComponent::Y));
+  componentBox_->setToolTip(tr("Which force of the picked contacts to plot"));
+  connect(componentBox_, &QComboBox::currentIndexChanged, this, [this](int) {
+    static const std::vector<Sample> none;
+    setForceComponent(static_cast<ForceComponent>(componentBox_->currentData().toInt()),
+                      lastSamples_ ? *lastSamples_ : none);
+  });
+  auto* autoscaleAll = new QPushButton(tr("Autoscale"), this);
+  autoscaleAll->setToolTip(tr("Fit every plot to its data (or double-click a plot)"));
+  connect(autoscaleAll, &QPushButton::clicked, this, [this] {
+    for (TimeSeriesPlot* plot : {rms_, forces_, area_}) plot->autoscale();
+  });
+  auto* clear = new QPushButton(tr("Clear earlier runs"), this);
+  clear->setObjectName(QStringLiteral("clearRunsButton"));
+  connect(clear, &QPushButton::clicked, this, &PlotsPanel::clearEarlierRuns);
+
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(logBox_);
+  bar->addWidget(new QLabel(tr("Force:"), this));
+  bar->addWidget(componentBox_);
+  bar->addStretch(1);
+  bar->addWidget(autoscaleAll);
+  bar->addWidget(clear);
+
+  auto* split = new QSplitter(Qt::Vertical, this);
+  split->addWidget(rms_);
+  split->addWidget(forces_);
+  split->addWidget(area_);
+  split->setChildrenCollapsible(false);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addLayout(bar);
+  layout->addWidget(split, 1);
+
+  rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
+  area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
+}
+
+void PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& previousLabel) {
+  const bool hadData = rms_->traceData(QStringLiteral("rms")).size() > 1;
+  for (TimeSeriesPlot* plot : {rms_, forces_, area_}) {
+    if (hadData) plot->archiveTraces(previousLabel);
+    else plot->clearTraces();
+  }
+  contacts_ = contacts;
+  shownSamples_ = 0;
+  lastSamples_ = nullptr;
+  rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
+  area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
+  picked_ = contactsNearestAngles(contacts_, {0.0, 50.0, 90.0});
+  static const std::vector<Sample> none;
+  rebuildForces(none);
+  for (TimeSeriesPlot* plot : {rms_, forces_, area_}) plot->autoscale();
+  emit pickedContactsChanged();
+}
+
+void PlotsPanel::update(const std::vector<Sample>& samples) {
+  lastSamples_ = &samples;
+  if (samples.size() < shownSamples_) {  // a different recording: start over
+    shownSamples_ = 0;
+    rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
+    area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
+    rebuildForces(samples);
+  }
+  if (samples.size() == shownSamples_) return;
+  rms_->appendToTrace(QStringLiteral("rms"), rmsSeries(samples, shownSamples_));
+  area_->appendToTrace(QStringLiteral("area"), areaErrorSeries(samples, shownSamples_));
+  for (int c : picked_) forces_->appendToTrace(forceKey(c), forceSeries(samples, c, component_, shownSamples_));
+  shownSamples_ = samples.size();
+}
+
+QString PlotsPanel::contactName(int c) const {
+  const double angle = c >= 0 && c < static_cast<int>(contacts_.size()) ? contacts_[static_cast<std::size_t>(c)].angleDeg : 0.0;
+  const QString component = component_ == ForceComponent::X   ? QStringLiteral("Fx")
+                            : component_ == ForceComponent::Y ? QStringLiteral("Fy")
+                                                              : QStringLiteral("|F|");
+  return tr("%1 at %2\u00b0").arg(component).arg(angle, 0, 'f', 0);
+}
+
+QColor PlotsPanel::pickColor(int order) const {
+  return kPickPalette[order % static_cast<int>(std::size(kPickPalette))];
+}
+
+std::map<int, QColor> PlotsPanel::pickedColors() const {
+  std::map<int, QColor> colors;
+  for (std::size_t i = 0; i < picked_.size(); ++i) colors[picked_[i]] = pickColor(static_cast<int>(i));
+  return colors;
+}
+
+void PlotsPanel::rebuildForces(const std::vector<Sample>& samples) {
+  forces_->clearTraces();
+  for (std::size_t i = 0; i < picked_.size(); ++i) {
+    const int c = picked_[i];
+    forces_->setTrace(forceKey(c), contactName(c), pickColor(static_cast<int>(i)),
+                      forceSeries(samples, c, component_, 0));
+  }
+}
+
+void PlotsPanel::togglePick(int contact, const std::vector<Sample>& samples) {
+  if (contact < 0 || contact >= static_cast<int>(contacts_.size())) return;
+  const auto it = std::find(picked_.begin(), picked_.end(), contact);
+  if (it == picked_.end()) picked_.push_back(contact);
+  else picked_.erase(it);
+  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(
+                                                                            std::min(shownSamples_, samples.size()))));
+  emit pickedContactsChanged();
+}
+
+void PlotsPanel::setForceComponent(ForceComponent component, const std::vector<Sample>& samples) {
+  component_ = component;
+  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(
+                                                                            std::min(shownSamples_, samples.size()))));
+  forces_->autoscale();
+  if (componentBox_->currentData().toInt() != int(component)) {
+    const QSignalBlocker block(componentBox_);
+    componentBox_->setCurrentIndex(componentBox_->findData(int(component)));
+  }
+}
+
+void PlotsPanel::setCursorTime(std::optional<double> t) {
+  for (TimeSeriesPlot* plot : {rms_, forces_, area_}) plot->setCursorTime(t);
+}
+
+void PlotsPanel::clearEarlierRuns() {
+  for (TimeSeriesPlot* plot : {rms_, forces_, area_}) plot->clearArchive();
+}
+
+void PlotsPanel::setRmsLogarithmic(bool on) { logBox_->setChecked(on); }
+
+}  // namespace rheo::ui

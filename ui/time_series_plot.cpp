@@ -1,0 +1,563 @@
+#include "ui/time_series_plot.h"
+
+#include "ui/series_decimation.h"
+
+#include <QApplication>
+#include <QContextMenuEvent>
+#include <QGuiApplication>
+#include <QLegendMarker>
+#include <QLogValueAxis>
+#include <QMenu>
+#include <QPageSize>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QSaveFile>
+#include <QSvgGenerator>
+#include <QTimer>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rheo::ui {
+
+namespace {
+// Earlier runs get these colours in turn (Tableau 10 without the current run's blue).
+const QColor kRunPalette[] = {QColor(255, 127, 14), QColor(44, 160, 44),  QColor(148, 103, 189),
+                              QColor(140, 86, 75),  QColor(227, 119, 194), QColor(127, 127, 127),
+                              QColor(188, 189, 34), QColor(23, 190, 207)};
+constexpr int kMaxArchivedRuns = 8;
+
+QString formatValue(double v) {
+  if (v == 0.0) return QStringLiteral("0");
+  const double a = std::abs(v);
+  if (a >= 1e-2 && a < 1e4) return QString::number(v, 'g', 4);
+  return QString::number(v, 'e', 3);
+}
+}  // namespace
+
+TimeSeriesPlot::TimeSeriesPlot(const QString& title, const QString& yTitle, bool allowLog, QWidget* parent)
+    : QChartView(new QChart, parent), yTitle_(yTitle), allowLog_(allowLog) {
+  setRenderHint(QPainter::Antialiasing, true);
+  setRubberBand(QChartView::RectangleRubberBand);
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(280, 180);
+  chart()->setTitle(title);
+  chart()->legend()->setAlignment(Qt::AlignBottom);
+  chart()->setMargins(QMargins(4, 4, 4, 4));
+  chart()->setAnimationOptions(QChart::NoAnimation);
+
+  xAxis_ = new QValueAxis;
+  xAxis_->setTitleText(tr("time (s)"));
+  xAxis_->setLabelFormat(QStringLiteral("%.3g"));
+  chart()->addAxis(xAxis_, Qt::AlignBottom);
+  auto* y = new QValueAxis;
+  y->setTitleText(yTitle_);
+  y->setLabelFormat(QStringLiteral("%.3g"));
+  yAxis_ = y;
+  chart()->addAxis(yAxis_, Qt::AlignLeft);
+
+  anchor_ = new QLineSeries;
+  anchor_->setName(QStringLiteral("_anchor"));
+  chart()->addSeries(anchor_);
+  anchor_->attachAxis(xAxis_);
+  anchor_->attachAxis(yAxis_);
+  for (QLegendMarker* marker : chart()->legend()->markers(anchor_)) marker->setVisible(false);
+  xAxis_->setRange(0.0, 1.0);
+  y->setRange(0.0, 1.0);
+}
+
+TimeSeriesPlot::Trace* TimeSeriesPlot::find(const QString& key) {
+  for (Trace& t : traces_)
+    if (!t.archived && t.key == key) return &t;
+  return nullptr;
+}
+
+const TimeSeriesPlot::Trace* TimeSeriesPlot::find(const QString& key) const {
+  for (const Trace& t : traces_)
+    if (!t.archived && t.key == key) return &t;
+  return nullptr;
+}
+
+void TimeSeriesPlot::setTrace(const QString& key, const QString& name, const QColor& color,
+                              const QVector<QPointF>& data) {
+  Trace* trace = find(key);
+  if (!trace) {
+    Trace t;
+    t.key = key;
+    t.series = new QLineSeries;
+    chart()->addSeries(t.series);
+    t.series->attachAxis(xAxis_);
+    t.series->attachAxis(yAxis_);
+    traces_.push_back(t);
+    trace = &traces_.back();
+  }
+  trace->name = name;
+  trace->series->setName(name);
+  QPen pen(color, 1.8);
+  pen.setCosmetic(true);
+  trace->series->setPen(pen);
+  trace->data = data;
+  scheduleRefresh();
+}
+
+void TimeSeriesPlot::appendToTrace(const QString& key, const QVector<QPointF>& more) {
+  if (Trace* trace = find(key); trace && !more.isEmpty()) {
+    trace->data += more;
+    scheduleRefresh();
+  }
+}
+
+void TimeSeriesPlot::removeTrace(const QString& key) {
+  for (auto it = traces_.begin(); it != traces_.end(); ++it) {
+    if (!it->archived && it->key == key) {
+      chart()->removeSeries(it->series);
+      delete it->series;
+      traces_.erase(it);
+      scheduleRefresh();
+      return;
+    }
+  }
+}
+
+void TimeSeriesPlot::clearTraces() {
+  for (auto it = traces_.begin(); it != traces_.end();) {
+    if (it->archived) {
+      ++it;
+      continue;
+    }
+    chart()->removeSeries(it->series);
+    delete it->series;
+    it = traces_.erase(it);
+  }
+  scheduleRefresh();
+}
+
+QStringList TimeSeriesPlot::traceKeys() const {
+  QStringList keys;
+  for (const Trace& t : traces_)
+    if (!t.archived) keys << t.key;
+  return keys;
+}
+
+bool TimeSeriesPlot::hasTrace(const QString& key) const { return find(key) != nullptr; }
+
+QVector<QPointF> TimeSeriesPlot::traceData(const QString& key) const {
+  const Trace* t = find(key);
+  return t ? t->data : QVector<QPointF>{};
+}
+
+QVector<QPointF> TimeSeriesPlot::displayedData(const QString& key) const {
+  const Trace* t = find(key);
+  return t ? t->series->points() : QVector<QPointF>{};
+}
+
+void TimeSeriesPlot::archiveTraces(const QString& runLabel) {
+  bool any = false;
+  const QColor color = kRunPalette[archivedRuns_ % static_cast<int>(std::size(kRunPalette))];
+  for (Trace& t : traces_) {
+    if (t.archived || t.data.isEmpty()) continue;
+    t.archived = true;
+    t.name = runLabel + QStringLiteral(": ") + t.name;
+    t.series->setName(t.name);
+    // Forces of several contacts in one run: vary the lightness so they stay apart.
+    const QColor c = any ? color.lighter(125) : color;
+    QPen pen(c, 1.4, Qt::DashLine);
+    pen.setCosmetic(true);
+    t.series->setPen(pen);
+    any = true;
+  }
+  // Traces of the current run with no data are dropped; they would only clutter the legend.
+  clearTraces();
+  if (!any) return;
+  ++archivedRuns_;
+  // Keep the newest kMaxArchivedRuns runs: drop the oldest archived series beyond that.
+  QStringList labels;
+  for (const Trace& t : traces_)
+    if (t.archived) {
+      const QString label = t.name.section(QStringLiteral(": "), 0, 0);
+      if (!labels.contains(label)) labels << label;
+    }
+  while (labels.size() > kMaxArchivedRuns) {
+    const QString oldest = labels.takeFirst();
+    for (auto it = traces_.begin(); it != traces_.end();) {
+      if (it->archived && it->name.section(QStringLiteral(": "), 0, 0) == oldest) {
+        chart()->removeSeries(it->series);
+        delete it->series;
+        it = traces_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  scheduleRefresh();
+}
+
+void TimeSeriesPlot::clearArchive() {
+  for (auto it = traces_.begin(); it != traces_.end();) {
+    if (!it->archived) {
+      ++it;
+      continue;
+    }
+    chart()->removeSeries(it->series);
+    delete it->series;
+    it = traces_.erase(it);
+  }
+  archivedRuns_ = 0;
+  scheduleRefresh();
+}
+
+QStringList TimeSeriesPlot::archivedTraceNames() const {
+  QStringList names;
+  for (const Trace& t : traces_)
+    if (t.archived) names << t.name;
+  return names;
+}
+
+void TimeSeriesPlot::setLogarithmic(bool on) {
+  on = on && allowLog_;
+  if (on == logarithmic_) return;
+  logarithmic_ = on;
+  QAbstractAxis* old = yAxis_;
+  if (on) {
+    auto* axis = new QLogValueAxis;
+    axis->setBase(10.0);
+    axis->setLabelFormat(QStringLiteral("%.0e"));
+    axis->setMinorTickCount(8);
+    yAxis_ = axis;
+  } else {
+    auto* axis = new QValueAxis;
+    axis->setLabelFormat(QStringLiteral("%.3g"));
+    yAxis_ = axis;
+  }
+  yAxis_->setTitleText(yTitle_);
+  chart()->addAxis(yAxis_, Qt::AlignLeft);
+  anchor_->detachAxis(old);
+  anchor_->attachAxis(yAxis_);
+  for (Trace& t : traces_) {
+    t.series->detachAxis(old);
+    t.series->attachAxis(yAxis_);
+  }
+  chart()->removeAxis(old);
+  delete old;
+  autoscale_ = true;
+  refreshNow();
+  emit logarithmicChanged(on);
+}
+
+double TimeSeriesPlot::logFloor() const {
+  // Non-positive values cannot be drawn on a log axis: show them at a tenth of the smallest
+  // positive value (a converged RMS error of exactly 0 then sits at the bottom, visibly).
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const Trace& t : traces_)
+    for (const QPointF& p : t.data)
+      if (p.y() > 0.0) smallest = std::min(smallest, p.y());
+  return std::isfinite(smallest) ? smallest / 10.0 : 1e-12;
+}
+
+QVector<QPointF> TimeSeriesPlot::forDisplay(const QVector<QPointF>& data) const {
+  QVector<QPointF> shown;
+  if (fullResolution_) {
+    shown = data;
+  } else {
+    const auto range = xRange();
+    const int buckets = std::max(50, static_cast<int>(chart()->plotArea().width()));
+    shown = decimateMinMax(data, range.first, range.second, buckets);
+  }
+  if (logarithmic_) {
+    const double floor = logFloor();
+    for (QPointF& p : shown)
+      if (!(p.y() > 0.0)) p.setY(floor);
+  }
+  for (QPointF& p : shown)
+    if (!std::isfinite(p.y())) p.setY(0.0);
+  return shown;
+}
+
+void TimeSeriesPlot::refreshSeries(Trace& trace, bool fullResolution) {
+  const bool saved = fullResolution_;
+  fullResolution_ = fullResolution;
+  trace.series->replace(forDisplay(trace.data));
+  fullResolution_ = saved;
+}
+
+void TimeSeriesPlot::scheduleRefresh() {
+  if (refreshPending_) return;
+  refreshPending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    if (refreshPending_) refreshNow();
+  });
+}
+
+void TimeSeriesPlot::refreshNow() {
+  refreshPending_ = false;
+  if (autoscale_) applyAutoscale();
+  for (Trace& t : traces_) refreshSeries(t, fullResolution_);
+  viewport()->update();
+}
+
+void TimeSeriesPlot::applyAutoscale() {
+  double xMax = 0.0;
+  double yMin = std::numeric_limits<double>::infinity();
+  double yMax = -std::numeric_limits<double>::infinity();
+  for (const Trace& t : traces_) {
+    for (const QPointF& p : t.data) {
+      if (!std::isfinite(p.y())) continue;
+      xMax = std::max(xMax, p.x());
+      if (logarithmic_ && !(p.y() > 0.0)) continue;
+      yMin = std::min(yMin, p.y());
+      yMax = std::max(yMax, p.y());
+    }
+  }
+  if (!(xMax > 0.0)) xMax = 1.0;
+  xAxis_->setRange(0.0, xMax);
+  if (logarithmic_) {
+    if (!std::isfinite(yMin)) yMin = 1e-6, yMax = 1.0;
+    const double lo = std::pow(10.0, std::floor(std::log10(yMin)));
+    double hi = std::pow(10.0, std::ceil(std::log10(yMax)));
+    if (hi <= lo) hi = lo * 10.0;
+    static_cast<QLogValueAxis*>(yAxis_)->setRange(lo, hi);
+  } else {
+    if (!std::isfinite(yMin)) yMin = 0.0, yMax = 1.0;
+    // Plots of magnitudes start at zero, which is how the paper draws them.
+    if (yMin > 0.0) yMin = 0.0;
+    double pad = 0.05 * (yMax - yMin);
+    if (!(pad > 0.0)) pad = std::max(std::abs(yMax) * 0.1, 1e-12);
+    auto* axis = static_cast<QValueAxis*>(yAxis_);
+    axis->setRange(yMin < 0.0 ? yMin - pad : yMin, yMax + pad);
+    axis->applyNiceNumbers();
+    axis->setLabelFormat(QStringLiteral("%.3g"));
+  }
+}
+
+void TimeSeriesPlot::autoscale() {
+  autoscale_ = true;
+  refreshNow();
+}
+
+QPair<double, double> TimeSeriesPlot::xRange() const { return {xAxis_->min(), xAxis_->max()}; }
+
+void TimeSeriesPlot::setCursorTime(std::optional<double> t) {
+  cursorTime_ = t;
+  viewport()->update();
+}
+
+QString TimeSeriesPlot::readoutAt(double t) const {
+  QStringList parts;
+  parts << QStringLiteral("t = %1 s").arg(t, 0, 'f', 3);
+  for (const Trace& trace : traces_) {
+    if (trace.archived || trace.data.isEmpty()) continue;
+    auto it = std::lower_bound(trace.data.begin(), trace.data.end(), t,
+                               [](const QPointF& p, double x) { return p.x() < x; });
+    if (it == trace.data.end()) --it;
+    if (it != trace.data.begin() && std::abs((it - 1)->x() - t) < std::abs(it->x() - t)) --it;
+    parts << QStringLiteral("%1 = %2").arg(trace.name, formatValue(it->y()));
+  }
+  return parts.join(QStringLiteral("   "));
+}
+
+void TimeSeriesPlot::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::MiddleButton ||
+      (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
+    panning_ = true;
+    lastPanPos_ = event->position();
+    setCursor(Qt::ClosedHandCursor);
+    event->accept();
+    return;
+  }
+  if (event->button() == Qt::RightButton) {
+    event->accept();  // the context menu, not QChartView's zoom-out
+    return;
+  }
+  QChartView::mousePressEvent(event);
+}
+
+void TimeSeriesPlot::mouseMoveEvent(QMouseEvent* event) {
+  if (panning_) {
+    const QPointF delta = event->position() - lastPanPos_;
+    lastPanPos_ = event->position();
+    chart()->scroll(-delta.x(), delta.y());
+    autoscale_ = false;
+    scheduleRefresh();
+    event->accept();
+    return;
+  }
+  const QPointF chartPos = chart()->mapFromScene(mapToScene(event->position().toPoint()));
+  if (chart()->plotArea().contains(chartPos)) {
+    hoverTime_ = chart()->mapToValue(chartPos, anchor_).x();
+    emit hoverReadoutChanged(readoutAt(*hoverTime_));
+  } else {
+    hoverTime_.reset();
+  }
+  viewport()->update();
+  QChartView::mouseMoveEvent(event);
+}
+
+void TimeSeriesPlot::mouseReleaseEvent(QMouseEvent* event) {
+  if (panning_) {
+    panning_ = false;
+    unsetCursor();
+    event->accept();
+    return;
+  }
+  if (event->button() == Qt::RightButton) {
+    event->accept();
+    return;
+  }
+  const bool wasRubberBand = event->button() == Qt::LeftButton;
+  QChartView::mouseReleaseEvent(event);
+  if (wasRubberBand) {
+    // A rubber-band zoom changes the axes: the user now owns the view.
+    autoscale_ = false;
+    scheduleRefresh();
+  }
+}
+
+void TimeSeriesPlot::mouseDoubleClickEvent(QMouseEvent* event) {
+  autoscale();
+  event->accept();
+}
+
+void TimeSeriesPlot::wheelEvent(QWheelEvent* event) {
+  const double steps = event->angleDelta().y() / 120.0;
+  if (steps == 0.0) return;
+  const double factor = std::pow(1.2, steps);
+  const QRectF area = chart()->plotArea();
+  const QPointF at = chart()->mapFromScene(mapToScene(event->position().toPoint()));
+  const QPointF c = area.contains(at) ? at : area.center();
+  const QRectF zoomed(c + (area.topLeft() - c) / factor, c + (area.bottomRight() - c) / factor);
+  chart()->zoomIn(zoomed);
+  autoscale_ = false;
+  scheduleRefresh();
+  event->accept();
+}
+
+void TimeSeriesPlot::keyPressEvent(QKeyEvent* event) {
+  switch (event->key()) {
+    case Qt::Key_A: autoscale(); break;
+    case Qt::Key_L:
+      if (allowLog_) setLogarithmic(!logarithmic_);
+      break;
+    case Qt::Key_Plus: chart()->zoom(1.25), autoscale_ = false, scheduleRefresh(); break;
+    case Qt::Key_Minus: chart()->zoom(0.8), autoscale_ = false, scheduleRefresh(); break;
+    default: QChartView::keyPressEvent(event); return;
+  }
+  event->accept();
+}
+
+void TimeSeriesPlot::leaveEvent(QEvent* event) {
+  hoverTime_.reset();
+  viewport()->update();
+  QChartView::leaveEvent(event);
+}
+
+void TimeSeriesPlot::contextMenuEvent(QContextMenuEvent* event) {
+  QMenu menu(this);
+  menu.addAction(tr("Autoscale"), this, [this] { autoscale(); });
+  if (allowLog_) {
+    QAction* log = menu.addAction(tr("Logarithmic axis"), this, [this](bool on) { setLogarithmic(on); });
+    log->setCheckable(true);
+    log->setChecked(logarithmic_);
+  }
+  QAction* clear = menu.addAction(tr("Clear earlier runs"), this, [this] { clearArchive(); });
+  clear->setEnabled(archivedRuns_ > 0);
+  menu.addSeparator();
+  menu.addAction(tr("Export plot..."), this, [this] { emit exportRequested(this); });
+  menu.exec(event->globalPos());
+}
+
+void TimeSeriesPlot::resizeEvent(QResizeEvent* event) {
+  QChartView::resizeEvent(event);
+  scheduleRefresh();  // the decimation follows the plot's width
+}
+
+void TimeSeriesPlot::drawForeground(QPainter* painter, const QRectF& rect) {
+  QChartView::drawForeground(painter, rect);
+  const QRectF area = chart()->mapRectToScene(chart()->plotArea());
+  const auto xOf = [&](double t) { return chart()->mapToScene(chart()->mapToPosition(QPointF(t, 1.0), anchor_)).x(); };
+  painter->save();
+  if (cursorTime_) {
+    const double x = xOf(*cursorTime_);
+    if (x >= area.left() - 0.5 && x <= area.right() + 0.5) {
+      painter->setPen(QPen(QColor(220, 0, 0), 1.5));
+      painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+    }
+  }
+  if (hoverTime_) {
+    const double x = xOf(*hoverTime_);
+    painter->setPen(QPen(QColor(0, 0, 0, 90), 1.0, Qt::DashLine));
+    painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+    const QString text = readoutAt(*hoverTime_);
+    const QRectF box = painter->fontMetrics().boundingRect(text).adjusted(-4, -2, 4, 2);
+    const QRectF placed(area.left() + 6.0, area.top() + 6.0, box.width(), box.height());
+    painter->setPen(Qt::NoPen);
+    painter->setBrush(QColor(255, 255, 255, 220));
+    painter->drawRect(placed);
+    painter->setPen(Qt::black);
+    painter->drawText(placed, Qt::AlignCenter, text);
+  }
+  painter->restore();
+}
+
+template <class Paint>
+bool TimeSeriesPlot::renderWith(Paint&& paint) {
+  // Exports draw every recorded point, not the display decimation, and no hover read-out.
+  const auto hover = hoverTime_;
+  hoverTime_.reset();
+  fullResolution_ = true;
+  for (Trace& t : traces_) refreshSeries(t, true);
+  const bool ok = paint();
+  fullResolution_ = false;
+  hoverTime_ = hover;
+  for (Trace& t : traces_) refreshSeries(t, false);
+  return ok;
+}
+
+bool TimeSeriesPlot::savePng(const QString& path, double scale) {
+  return renderWith([&] {
+    QImage image((QSizeF(viewport()->size()) * scale).toSize(), QImage::Format_ARGB32_Premultiplied);
+    image.fill(Qt::white);
+    QPainter painter(&image);
+    painter.setRenderHint(QPainter::Antialiasing, true);
+    render(&painter, QRectF(QPointF(0, 0), QSizeF(image.size())), viewport()->rect());
+    painter.end();
+    QSaveFile file(path);  // atomic: the old file stays until the new one is complete
+    return file.open(QIODevice::WriteOnly) && image.save(&file, "PNG") && file.commit();
+  });
+}
+
+bool TimeSeriesPlot::saveSvg(const QString& path) {
+  return renderWith([&] {
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly)) return false;
+    QSvgGenerator generator;
+    generator.setOutputDevice(&file);
+    generator.setSize(viewport()->size());
+    generator.setViewBox(viewport()->rect());
+    generator.setTitle(chart()->title());
+    QPainter painter;
+    if (!painter.begin(&generator)) return false;
+    render(&painter, QRectF(viewport()->rect()), viewport()->rect());
+    return painter.end() && file.commit();
+  });
+}
+
+bool TimeSeriesPlot::savePdf(const QString& path) {
+  return renderWith([&] {
+    QSaveFile file(path);
+    if (!file.open(QIODevice::WriteOnly)) return false;
+    QPdfWriter writer(&file);
+    writer.setPageSize(QPageSize(QSizeF(viewport()->size()) * 0.75, QPageSize::Point));  // 96 dpi px -> pt
+    writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+    writer.setResolution(192);
+    writer.setTitle(chart()->title());
+    writer.setCreator(QStringLiteral("RheoShape"));
+    QPainter painter;
+    if (!painter.begin(&writer)) return false;
+    render(&painter, QRectF(0, 0, writer.width(), writer.height()), viewport()->rect());
+    return painter.end() && file.commit();
+  });
+}
+
+}  // namespace rheo::ui
