@@ -666,7 +666,8 @@ Vec2 ClosedCurve::centroid() const {
   const Vec2 ref = point(0.0);
   double size = 0.0;
   for (std::size_t j = 0; j + 1 < edges.size(); ++j) size = std::max(size, (point(edges[j]) - ref).norm());
-  const double tol = 1e-16 * size * size * size / static_cast<double>(edges.size()) + 1e-300;
+  // 1e-13 relative: a tighter request only makes the adaptive rule split to its piece limit.
+  const double tol = 1e-13 * size * size * size / static_cast<double>(edges.size()) + 1e-300;
   auto mx = [this, &ref](double s) {
     const Vec2 p = point(s) - ref;
     return 0.5 * p.x() * p.x() * tangent(s).y();

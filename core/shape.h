@@ -37,7 +37,7 @@ struct ShapeSpec {
 /// The paper's square: vertices (a,0), (0,a), (-a,0), (0,-a) as a closed B-spline of degree 1.
 /// Degree 1 is the only degree whose curve has the paper's stated area 2 a^2 = 0.005 m^2 for
 /// a = 0.05 m and passes through the vertices; a cubic through the same control points rounds
-/// the corners off to about 0.0036 m^2.
+/// the corners off to 61 a^2 / 45 = 0.00339 m^2.
 ShapeSpec paperSquare(double a = 0.05);
 ShapeSpec paperEllipse(double a = 0.05, double b = 0.032);
 ShapeSpec paperCircle(double radius = 0.04);
