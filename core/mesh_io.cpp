@@ -82,11 +82,11 @@ std::string readFileLimited(const std::string& path) {
   if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
   std::string text;
   std::vector<char> buffer(1 << 16);
-  while (in) {
+  while (in && text.size() <= kMaxMeshBytes) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxMeshBytes) fail("file", path + " is too large (a mesh file may have at most 64 MiB)");
   }
+  if (text.size() > kMaxMeshBytes) fail("file", path + " is too large (a mesh file may have at most 64 MiB)");
   if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
   if (text.empty()) fail("file", path + " is empty");
   return text;

@@ -768,12 +768,12 @@ std::string readFileLimited(const std::string& path, std::size_t limit, const st
   if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
   std::string text;
   std::vector<char> buffer(1 << 16);
-  while (in) {
+  while (in && text.size() <= limit) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limit)
-      fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) + " MiB)");
   }
+  if (text.size() > limit)
+    fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) + " MiB)");
   if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
   if (text.empty()) fail("file", path + " is empty");
   return text;

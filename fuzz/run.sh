@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets, replays every saved crashing input (fuzz/regressions/TARGET/*), then runs each
-# target for a bounded time from a seed corpus made from the bundled scenarios. Any new crashing, hanging
-# or memory-exhausting input is copied into fuzz/regressions/TARGET/ so that it is kept and replayed from
-# then on. Exits non-zero when a saved input still fails or a new one was found.
+# target for a bounded time from a seed corpus made from the bundled scenarios. A crashing, hanging or
+# memory-exhausting input is copied into fuzz/regressions/TARGET/, one per distinct failure (by its
+# sanitizer summary), so that it is kept and replayed from then on. Exits non-zero when a saved input
+# still fails or a new failure was found.
 #
 #   fuzz/run.sh SECONDS [TARGET...]
 #
@@ -54,23 +55,34 @@ dict="$corpus/scenario.dict"
 } >"$dict"
 
 failures=0
+# What a failing input does, as one line without addresses or process ids: two inputs with the same
+# signature are the same bug, and only the first is kept.
+signature() {
+  grep -m 1 -E '^SUMMARY: |^==== .*: BUG: ' "$1" | sed -E 's/==[0-9]+==//g; s/0x[0-9a-f]+//g; s/ +in *$//'
+}
+known_signatures="$build/fuzz/known-signatures.txt"
+: >"$known_signatures"
 
 # --- Replay the kept crashing inputs --------------------------------------------------------------------
 for t in "${targets[@]}"; do
   [ -d "$regressions/$t" ] || continue
   for input in "$regressions/$t"/*; do
     [ -f "$input" ] || continue
-    if "$build/fuzz/$t" "${fuzz_limits[@]}" "$input" >"$build/fuzz/replay.log" 2>&1; then
+    log="$build/fuzz/replay.log"
+    if "$build/fuzz/$t" "${fuzz_limits[@]}" "$input" >"$log" 2>&1; then
       echo "replay $t $(basename "$input"): passes"
     else
       echo "replay $t $(basename "$input"): STILL FAILS"
-      grep -m 5 -E 'ERROR|BUG|SUMMARY|runtime error' "$build/fuzz/replay.log" | sed 's/^/    /'
+      grep -m 3 -E 'BUG|runtime error|ERROR: (Address|Leak|libFuzzer)' "$log" | sed 's/^/    /'
+      echo "$t $(signature "$log")" >>"$known_signatures"
       failures=$((failures + 1))
     fi
   done
 done
 
 # --- Fuzz -----------------------------------------------------------------------------------------------
+# Fork mode with the ignore_* options goes on after a failure, so a bounded run reports every bug it
+# reaches, not only the first (a known failure must not hide a new one).
 if [ "$seconds" -gt 0 ]; then
   for t in "${targets[@]}"; do
     artifacts="$build/fuzz/artifacts/$t"
@@ -79,24 +91,41 @@ if [ "$seconds" -gt 0 ]; then
     extra=()
     [ "$t" != fuzz_shape ] && extra=(-dict="$dict")
     echo "fuzzing $t for $seconds s"
-    "$build/fuzz/$t" -max_total_time="$seconds" "${fuzz_limits[@]}" -print_final_stats=1 \
-      -artifact_prefix="$artifacts/" "${extra[@]}" "$corpus/$t" >"$build/fuzz/$t.log" 2>&1
+    "$build/fuzz/$t" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" \
+      "${fuzz_limits[@]}" -artifact_prefix="$artifacts/" "${extra[@]}" "$corpus/$t" >"$build/fuzz/$t.log" 2>&1
     rc=$?
-    grep -E '^stat::(number_of_executed_units|peak_rss_mb|new_units_added)' "$build/fuzz/$t.log" | sed 's/^/    /'
-    found=0
+    grep -E '^#[0-9]+: cov: ' "$build/fuzz/$t.log" | tail -n 1 | sed 's/^/    /'
+    new=0
     for a in "$artifacts"/*; do
+      case "$a" in *.replay.log) continue ;; esac
       [ -f "$a" ] || continue
+      log="$a.replay.log"
+      if "$build/fuzz/$t" "${fuzz_limits[@]}" "$a" >"$log" 2>&1; then
+        echo "  $(basename "$a") did not fail again when replayed (a timeout under load?): not kept"
+        continue
+      fi
+      sig="$t $(signature "$log")"
+      if grep -qxF "$sig" "$known_signatures"; then
+        continue  # another input for a failure already kept
+      fi
+      echo "$sig" >>"$known_signatures"
       mkdir -p "$regressions/$t"
       cp "$a" "$regressions/$t/"
       echo "  NEW $(basename "$a") -> fuzz/regressions/$t/$(basename "$a")"
-      found=$((found + 1))
+      grep -m 3 -E 'BUG|runtime error|ERROR: (Address|Leak|libFuzzer)' "$log" | sed 's/^/      /'
+      new=$((new + 1))
     done
-    if [ "$found" -gt 0 ] || [ "$rc" -ne 0 ]; then
-      grep -m 8 -E 'ERROR|BUG|SUMMARY|runtime error|Test unit written' "$build/fuzz/$t.log" | sed 's/^/    /'
-      echo "  $t: FAILED (exit $rc), log: $build/fuzz/$t.log"
+    found=$(find "$artifacts" -type f ! -name '*.replay.log' | wc -l)
+    if [ "$rc" -ne 0 ]; then
+      tail -n 20 "$build/fuzz/$t.log"
+      echo "  $t: the fuzzer itself failed (exit $rc), log: $build/fuzz/$t.log"
       failures=$((failures + 1))
+    elif [ "$found" -gt 0 ]; then
+      echo "  $t: $found failing inputs, $new new distinct failure(s), log: $build/fuzz/$t.log"
+      failures=$((failures + new))
+      # A known failure reached again is already counted by its replay above.
     else
-      echo "  $t: no crash"
+      echo "  $t: no failure"
     fi
   done
 fi

@@ -31,6 +31,8 @@ const Sample& sampleAt(const Recording& r, double t) {
                            [t](const Sample& a, const Sample& b) { return std::abs(a.t - t) < std::abs(b.t - t); });
 }
 
+QString status(RunStatus s) { return QString::fromStdString(toString(s)); }
+
 double totalForce(const Sample& s) {
   double f = 0.0;
   for (const auto& c : s.contactForce) f += c.norm();
@@ -50,7 +52,7 @@ private slots:
     Scenario s = bundled("default.json");
     s.integrator.tEnd = 2.0;
     Simulation sim(s);
-    QCOMPARE(sim.run(), RunStatus::Finished);
+    QCOMPARE(status(sim.run()), QString("ok"));
     const double kp = s.controller.kp, kd = s.controller.kd;
     const double disc = std::sqrt(kd * kd - 4 * kp);
     const double l1 = (-kd + disc) / 2, l2 = (-kd - disc) / 2;  // -13.82, -36.18 1/s
@@ -76,7 +78,7 @@ private slots:
   void set1Claims() {
     QFETCH(QString, file);
     Simulation sim(bundled(file));
-    QCOMPARE(sim.run(), RunStatus::Finished);
+    QCOMPARE(status(sim.run()), QString("ok"));
     const Recording& r = sim.recording();
     // RMS shape error below 1e-4 m within 0.5 s and at numerical zero (1e-8 m) by 2 s.
     QVERIFY2(settlingTime(r, 1e-4) <= 0.5, qPrintable(QString::number(settlingTime(r, 1e-4))));
@@ -114,8 +116,8 @@ private slots:
     s.integrator.relTol /= 100;
     s.integrator.absTolPosition /= 100;
     Simulation tight(s);
-    QCOMPARE(loose.run(), RunStatus::Finished);
-    QCOMPARE(tight.run(), RunStatus::Finished);
+    QCOMPARE(status(loose.run()), QString("ok"));
+    QCOMPARE(status(tight.run()), QString("ok"));
     const auto a = loose.snapshot().nodes, b = tight.snapshot().nodes;
     double worst = 0.0;
     for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());

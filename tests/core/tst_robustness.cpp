@@ -1,0 +1,68 @@
+// The paper's Task 2: the plant's m, k1, c1 are 25 % higher and c2 = 9000 N s/m, the controller
+// keeps the nominal values. The nominal computed-torque law then needs tens of seconds to bring
+// the RMS error below 1e-4 m; the robust outer loop (appendix, eq. 21-36), with the documented
+// default bounds, Q_s and lambda, gets there at least ten times sooner and stays there.
+#include "core/scenario.h"
+#include "core/simulation.h"
+
+#include <QtTest>
+#include <cmath>
+#include <limits>
+
+using namespace rheo;
+
+namespace {
+
+Scenario bundled(const QString& name) {
+  return loadScenario((QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
+}
+
+// First time after which the RMS error stays below the threshold to the end, s.
+double settlingTime(const Recording& r, double threshold) {
+  double t = std::numeric_limits<double>::infinity();
+  for (auto it = r.samples.rbegin(); it != r.samples.rend(); ++it) {
+    if (it->rmsError >= threshold) break;
+    t = it->t;
+  }
+  return t;
+}
+
+}  // namespace
+
+class TestRobustness : public QObject {
+  Q_OBJECT
+private slots:
+  void scenariosStateTheMismatch() {
+    const Scenario s = bundled("paper-task2-ellipse-nominal.json");
+    QCOMPARE(s.plant.nodeMass, 0.0075);  // +25 %
+    QCOMPARE(s.plant.k1, 575.0);         // +25 %
+    QCOMPARE(s.plant.c1, 3065.0);        // +25 %
+    QCOMPARE(s.plant.c2, 9000.0);
+    QCOMPARE(s.model, Material{});       // the controller keeps the paper's nominal values
+    QVERIFY(!s.controller.robust.enabled);
+    QVERIFY(bundled("paper-task2-ellipse-robust.json").controller.robust.enabled);
+  }
+
+  void robustLoopConvergesTenTimesSooner_data() {
+    QTest::addColumn<QString>("shape");
+    QTest::newRow("ellipse") << "ellipse";
+    QTest::newRow("square") << "square";
+  }
+  void robustLoopConvergesTenTimesSooner() {
+    QFETCH(QString, shape);
+    Simulation nominal(bundled("paper-task2-" + shape + "-nominal.json"));
+    Simulation robust(bundled("paper-task2-" + shape + "-robust.json"));
+    QCOMPARE(QString::fromStdString(toString(nominal.run())), QString("ok"));
+    QCOMPARE(QString::fromStdString(toString(robust.run())), QString("ok"));
+    const double tNominal = settlingTime(nominal.recording(), 1e-4);
+    const double tRobust = settlingTime(robust.recording(), 1e-4);
+    qInfo("%s: RMS < 1e-4 m from %.2f s (nominal) and %.2f s (robust); final %.2e / %.2e m",
+          qPrintable(shape), tNominal, tRobust, nominal.recording().samples.back().rmsError,
+          robust.recording().samples.back().rmsError);
+    QVERIFY2(tNominal >= 10.0, qPrintable(QString::number(tNominal)));  // tens of seconds
+    QVERIFY2(tRobust * 10.0 <= tNominal, qPrintable(QString("%1 vs %2").arg(tRobust).arg(tNominal)));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestRobustness)
+#include "tst_robustness.moc"
