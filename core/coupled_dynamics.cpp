@@ -152,6 +152,27 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
   return 0;
 }
 
+Vec2 CoupledDynamics::heldInternalForce(const double* y, int c) const {
+  const HeldNode& h = m_.held[c];
+  Vec2 force = Vec2::Zero();
+  for (int el : h.elements) {
+    const auto& pair = m_.mesh.elements[el];
+    const auto k = elementKinematics(at(y, pair[0]), at(y, pair[1]), at(y + 2 * N_, pair[0]), at(y + 2 * N_, pair[1]));
+    force += sideOf(pair, h.node) * elementTension(m_.plant, k.rate, y[4 * N_ + el]) * k.e;
+  }
+  return force;
+}
+
+bool CoupledDynamics::contactReadings(const double* y, std::vector<ContactReading>& readings) const {
+  readings.resize(m_.held.size());
+  for (size_t c = 0; c < m_.held.size(); ++c) {
+    const int node = m_.held[c].node;
+    Vec2 pdd;
+    if (!heldAcceleration(y, static_cast<int>(c), at(y, node), at(y + 2 * N_, node), &pdd, &readings[c])) return false;
+  }
+  return true;
+}
+
 bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, const Vec2& pd, Vec2* pdd,
                                        ContactReading* reading) const {
   const double* x = y;

@@ -74,6 +74,11 @@ public:
   /// f(y). Returns 0, or 1 when an arm cannot reach its node in this (trial) state: the integrator
   /// retries with a smaller step. readings, if given, receives one ContactReading per contact.
   int rhs(const double* y, double* ydot, std::vector<ContactReading>* readings = nullptr) const;
+  /// The contacts' readings alone (cheaper than rhs(): only the held nodes and their elements).
+  /// Returns false when an arm cannot reach its node.
+  bool contactReadings(const double* y, std::vector<ContactReading>& readings) const;
+  /// The plant's internal force on the held node of contact c, N.
+  Eigen::Vector2d heldInternalForce(const double* y, int c) const;
   /// df/dy with a fixed sparsity pattern (the same entries every call, zeros included).
   /// The held nodes' rows neglect the slow variation of the arm inertia with q.
   int jacobian(const double* y, SparseMatrix& J) const;

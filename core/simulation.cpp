@@ -249,13 +249,18 @@ SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenari
 void SimulationEngine::record(bool frameToo) {
   const Eigen::VectorXd& y = state();
   const int N = mesh.nodeCount();
-  dynamics->rhs(y.data(), ydot.data(), &readings);
   Sample s;
   s.t = time();
+  // Contact force = m pdd - F_int. pdd comes from the integrator's polynomial (the arms need not be
+  // evaluated at every sample); before the first step, from the right-hand side itself.
+  if (!integrator->derivative(s.t, ydot)) dynamics->rhs(y.data(), ydot.data());
+  const int vOffset = dynamics->velocityOffset();
   double sq = 0.0;
   for (size_t c = 0; c < contacts.size(); ++c) {
-    sq += (y.segment<2>(2 * contacts[c].node) - contacts[c].target).squaredNorm();
-    s.contactForce.push_back(readings.empty() ? Vec2::Zero() : readings[c].force);
+    const int node = contacts[c].node;
+    sq += (y.segment<2>(2 * node) - contacts[c].target).squaredNorm();
+    const Vec2 pdd = ydot.segment<2>(vOffset + 2 * node);
+    s.contactForce.push_back(scenario.plant.nodeMass * pdd - dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
   }
   s.rmsError = contacts.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts.size()));
   std::vector<Vec2> boundary;
@@ -279,6 +284,7 @@ void SimulationEngine::record(bool frameToo) {
   recording.samples.push_back(std::move(s));
 
   if (!frameToo) return;
+  dynamics->contactReadings(y.data(), readings);
   Frame f;
   f.t = time();
   f.nodes.assign(y.data(), y.data() + 2 * N);
@@ -373,9 +379,8 @@ Snapshot Simulation::snapshot() const {
     s.velocities.push_back(y.segment<2>(2 * N + 2 * n));
   }
   s.tension = e.dynamics->tensions(y.data());
-  Eigen::VectorXd ydot(y.size());
   std::vector<ContactReading> readings;
-  e.dynamics->rhs(y.data(), ydot.data(), &readings);
+  e.dynamics->contactReadings(y.data(), readings);
   for (const ContactReading& r : readings) {
     s.contactForce.push_back(r.force);
     s.armAngles.push_back(r.q);

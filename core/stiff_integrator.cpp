@@ -74,6 +74,9 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   if (SUNContext_Create(nullptr, &im.ctx) != 0) throw std::runtime_error("CVODE: cannot create a context");
   im.y = N_VNew_Serial(n, im.ctx);
   im.absTol = N_VNew_Serial(n, im.ctx);
+  // Fused vector kernels (one pass for a linear combination instead of one per term): CVODE clones
+  // its work vectors from y, so enabling them here covers the whole integrator.
+  N_VEnableFusedOps_Serial(im.y, SUNTRUE);
   std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(im.y));
   std::copy(options.absTol.data(), options.absTol.data() + n, N_VGetArrayPointer(im.absTol));
 
@@ -113,6 +116,15 @@ bool StiffIntegrator::advanceTo(double tout) {
     return false;
   }
   return true;
+}
+
+bool StiffIntegrator::derivative(double t, Vector& dydt) const {
+  if (steps() == 0) return false;
+  dydt.resize(y_.size());
+  N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), dydt.data(), impl_->ctx);
+  const int flag = CVodeGetDky(impl_->mem, t, 1, out);
+  N_VDestroy(out);
+  return flag == CV_SUCCESS;
 }
 
 long StiffIntegrator::steps() const {

@@ -40,6 +40,9 @@ public:
   bool advanceTo(double tout);
   double time() const { return t_; }
   const Vector& state() const { return y_; }
+  /// dy/dt at t from the integrator's interpolating polynomial (t within the last step).
+  /// False before the first step.
+  bool derivative(double t, Vector& dydt) const;
   long steps() const;
   long rhsEvaluations() const;
   long jacobianEvaluations() const;

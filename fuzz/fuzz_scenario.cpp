@@ -19,8 +19,8 @@ void checkRoundTrip(const rheo::Scenario& scenario) {
   try {
     rewritten = rheo::scenarioToJson(rheo::parseScenario(written, rheo::fuzz::emptyBaseDir()));
   } catch (const std::exception& e) {
-    rheo::fuzz::reportBug(kTarget, std::string("an accepted scenario, written back, is refused: ") + e.what() +
-                                       "\n---- written:\n" + written);
+    rheo::fuzz::reportBug(kTarget, std::string("an accepted scenario, written back, is refused: ") +
+                                       e.what() + "\n---- written:\n" + written);
   }
   if (rewritten != written) {
     rheo::fuzz::reportBug(kTarget, "an accepted scenario reads back differently:\n---- written:\n" + written +

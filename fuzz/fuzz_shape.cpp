@@ -28,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // the expected refusal, naming the parameter
   } catch (const std::exception& e) {
     if (rheo::fuzz::strictMode()) {
-      rheo::fuzz::reportBug(kTarget, std::string("makeCurve refused without std::invalid_argument: ") + e.what());
+      rheo::fuzz::reportBug(kTarget,
+                            std::string("makeCurve refused without std::invalid_argument: ") + e.what());
     }
     return 0;
   }

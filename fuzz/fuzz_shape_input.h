@@ -25,12 +25,25 @@ namespace rheo::fuzz {
 
 inline constexpr int kShapeKinds = 6;  // ShapeKind::Circle ... ShapeKind::BSpline
 inline constexpr int kMaxPoints = 64;  // more control points find nothing new and only slow each run
-inline constexpr double kSpecialValues[] = {
-    0.0, -0.0, 1.0, -1.0, 0.04, 0.05, 0.032, 1e-300, -1e-300, 1e300, -1e300,
-    std::numeric_limits<double>::min(), std::numeric_limits<double>::denorm_min(),
-    std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
-    std::numeric_limits<double>::epsilon(), std::numeric_limits<double>::infinity(),
-    -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()};
+inline constexpr double kSpecialValues[] = {0.0,
+                                            -0.0,
+                                            1.0,
+                                            -1.0,
+                                            0.04,
+                                            0.05,
+                                            0.032,
+                                            1e-300,
+                                            -1e-300,
+                                            1e300,
+                                            -1e300,
+                                            std::numeric_limits<double>::min(),
+                                            std::numeric_limits<double>::denorm_min(),
+                                            std::numeric_limits<double>::max(),
+                                            std::numeric_limits<double>::lowest(),
+                                            std::numeric_limits<double>::epsilon(),
+                                            std::numeric_limits<double>::infinity(),
+                                            -std::numeric_limits<double>::infinity(),
+                                            std::numeric_limits<double>::quiet_NaN()};
 inline constexpr std::size_t kSpecialCount = sizeof(kSpecialValues) / sizeof(kSpecialValues[0]);
 
 class ShapeInput {

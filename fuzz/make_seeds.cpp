@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
     rheo::MeshSpec small;
     small.boundaryNodes = 6;
     small.ringNodes = {};
-    writeBytes(meshDir / "small-hexagon.json", rheo::meshToJson(rheo::generateMesh(*rheo::makeCurve(rheo::paperCircle()), small)));
+    writeBytes(meshDir / "small-hexagon.json",
+               rheo::meshToJson(rheo::generateMesh(*rheo::makeCurve(rheo::paperCircle()), small)));
     ++written;
     for (int k = 3; k < argc; ++k) {
       const std::filesystem::path file = argv[k];

@@ -9,7 +9,8 @@
 #
 # SECONDS is the fuzzing time of each target (0: only build and replay). TARGETs default to all three.
 # FUZZ_BUILD_DIR (default build/fuzz) is configured with clang++ if needed; JOBS (default 2) builds.
-# RHEOSHAPE_FUZZ_STRICT=1 is passed through (fuzz/fuzz_support.h: stricter expectations).
+# RHEOSHAPE_FUZZ_STRICT=1 is passed through (fuzz/fuzz_support.h: stricter expectations); its failing
+# inputs are kept in fuzz/regressions/strict/TARGET/ and replayed only in strict mode.
 set -u
 
 if [ $# -lt 1 ] || ! [[ $1 =~ ^[0-9]+$ ]]; then
@@ -25,6 +26,8 @@ jobs=${JOBS:-2}
 if [ $# -gt 0 ]; then targets=("$@"); else targets=(fuzz_scenario fuzz_mesh fuzz_shape); fi
 corpus="$here/corpus"
 regressions="$here/regressions"
+# Strict mode's findings break requirements on messages, not memory safety: kept (and replayed) apart.
+[ "${RHEOSHAPE_FUZZ_STRICT:-}" = 1 ] && regressions="$here/regressions/strict"
 
 # --- Build ----------------------------------------------------------------------------------------------
 if [ ! -f "$build/CMakeCache.txt" ]; then

@@ -32,7 +32,8 @@ void SceneView::setContent(SceneContent content) {
   const int highlighted = content_.highlightedContact;
   content_ = std::move(content);
   if (highlighted < static_cast<int>(content_.contacts.size())) content_.highlightedContact = highlighted;
-  if (autoFit_) fitToView();
+  // Refit only the first time: a refit on every edit would move the picture under a drag.
+  if (!fitted_) fitToView();
   update();
 }
 
@@ -61,6 +62,7 @@ void SceneView::setView(const ViewTransform& view) {
 void SceneView::fitToView() {
   view_ = ViewTransform::fit(sceneWorldBounds(content_), size(), 28.0);
   autoFit_ = true;
+  fitted_ = true;
   update();
   emit viewChanged();
 }
@@ -127,7 +129,7 @@ void SceneView::paintEvent(QPaintEvent*) {
 }
 
 void SceneView::resizeEvent(QResizeEvent*) {
-  if (autoFit_) fitToView();
+  if (autoFit_ && drag_ == Drag::None) fitToView();
 }
 
 void SceneView::wheelEvent(QWheelEvent* event) {
@@ -181,12 +183,14 @@ void SceneView::mousePressEvent(QMouseEvent* event) {
     if (const int h = editingEnabled_ ? handleAt(pressPos_) : -1; h >= 0) {
       drag_ = Drag::ControlPoint;
       dragIndex_ = h;
+      grabOffset_ = content_.controlPoints[static_cast<std::size_t>(h)] - view_.toWorld(pressPos_);
     } else if (const int c = contactAt(pressPos_); c >= 0) {
       drag_ = Drag::Actuator;  // a drag only when editing is on; a click always picks
       dragIndex_ = c;
     } else if (const int b = editingEnabled_ ? baseAt(pressPos_) : -1; b >= 0) {
       drag_ = Drag::Base;
       dragIndex_ = b;
+      grabOffset_ = content_.contacts[static_cast<std::size_t>(b)].base - view_.toWorld(pressPos_);
     }
   }
   gestureId_ = ScenarioDocument::newGestureId();
@@ -211,7 +215,8 @@ void SceneView::mouseMoveEvent(QMouseEvent* event) {
       emit viewChanged();
       break;
     case Drag::ControlPoint:
-      emit controlPointMoved(dragIndex_, world, gestureId_);
+      // The grab offset keeps the handle where it was taken, not under the cursor's hot spot.
+      emit controlPointMoved(dragIndex_, world + grabOffset_, gestureId_);
       break;
     case Drag::Actuator: {
       if (!editingEnabled_) break;
@@ -230,7 +235,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* event) {
       break;
     }
     case Drag::Base:
-      emit baseMoved(dragIndex_, world, gestureId_);
+      emit baseMoved(dragIndex_, world + grabOffset_, gestureId_);
       break;
     case Drag::None: break;
   }

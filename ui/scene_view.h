@@ -19,7 +19,8 @@ public:
   explicit SceneView(QWidget* parent = nullptr);
 
   const SceneContent& content() const { return content_; }
-  /// Replaces what is drawn. The view is fitted to it while the user has not zoomed or panned.
+  /// Replaces what is drawn. The view is fitted to the first content; later ones keep the view
+  /// (fitToView() refits; the window does so when a scenario is opened).
   void setContent(SceneContent content);
   /// Only the moving parts: node positions, tensions, arm angles, time and caption.
   void setState(const std::vector<Vec2>& nodes, const std::vector<double>& tension,
@@ -81,13 +82,15 @@ private:
   SceneContent content_;
   SceneLayers layers_;
   ViewTransform view_;
-  bool autoFit_ = true;
+  bool autoFit_ = true;   // refit on resize until the user zooms or pans
+  bool fitted_ = false;
   bool editingEnabled_ = true;
   Drag drag_ = Drag::None;
   int dragIndex_ = -1;
   int gestureId_ = -1;
   bool moved_ = false;
   QPointF pressPos_;
+  Vec2 grabOffset_ = Vec2::Zero();  // m, dragged item minus the world point first pressed
   QPointF lastPos_;
 };
 

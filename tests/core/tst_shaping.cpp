@@ -49,8 +49,11 @@ private slots:
   void exactModelFollowsAnalyticErrorDynamics() {
     // With an exact model every contact error obeys e'' + Kd e' + Kp e = 0 from rest, so
     // e_i(t) = phi(t) e_i(0) with phi = (l2 exp(l1 t) - l1 exp(l2 t)) / (l2 - l1) and RMS(t) = phi(t) RMS(0).
+    // Tight tolerances: this checks the physics, not the default accuracy (tested below).
     Scenario s = bundled("default.json");
     s.integrator.tEnd = 2.0;
+    s.integrator.relTol = 1e-9;
+    s.integrator.absTolPosition = 1e-12;
     Simulation sim(s);
     QCOMPARE(status(sim.run()), QString("ok"));
     const double kp = s.controller.kp, kd = s.controller.kd;

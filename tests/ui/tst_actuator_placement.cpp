@@ -155,9 +155,10 @@ private slots:
     drag(scene, scene->widgetPosition(c.base), scene->widgetPosition(drop));
     QCOMPARE(doc->scenario().actuators.bases.size(), std::size_t(36));
     const double pixel = 1.0 / scene->view().pixelsPerMetre;
+    // The mouse moves in whole pixels: from and to are each rounded by up to half a pixel per axis.
     QVERIFY((doc->scenario().actuators.bases[9] - drop).norm() < 1.5 * pixel);
-    QVERIFY((doc->preview().contacts[9].base - drop).norm() < 1.5 * pixel);
-    QCOMPARE(doc->preview().contacts[8].base, c.base + (doc->preview().contacts[8].base - c.base));
+    QVERIFY((doc->preview().contacts[9].base - doc->scenario().actuators.bases[9]).norm() == 0.0);
+    QCOMPARE(doc->scenario().actuators.bases[8], doc->preview().contacts[8].base);
     auto* automatic = w.findChild<QPushButton*>(QStringLiteral("automaticBasesButton"));
     QVERIFY(automatic->isEnabled());
     clickTab(w.editorTabs(), 2);

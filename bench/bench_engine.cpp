@@ -1,0 +1,120 @@
+// Engine speed on the bundled paper scenarios (issue 2's goals):
+//  - whole runs on the batch path: Set 1 ellipse n36 (60 s) and Task 2 robust (200 s);
+//  - wall time per simulated second on finer meshes of the same disc (145 ... 20 000 nodes);
+//  - the interactive path: fixed 1/60 s slices of simulated time as the GUI advances them;
+//  - the accuracy of each tolerance against a tight reference (how the default was chosen).
+#include "core/scenario.h"
+#include "core/simulation.h"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace {
+
+rheo::Scenario bundled(const std::string& name) {
+  return rheo::loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name);
+}
+
+// A hexagonal ring mesh of the paper's disc with about `nodes` nodes: R rings of 6 k nodes and a
+// boundary of 6 R, 1 + 3 R (R + 1) nodes in all (R = 18: 1 027, R = 40: 4 921, R = 81: 19 927).
+rheo::MeshSpec discMesh(int nodes) {
+  rheo::MeshSpec m;
+  if (nodes <= 145) return m;  // the paper's 145-node mesh
+  int R = 1;
+  while (1 + 3 * (R + 1) * (R + 2) <= nodes) ++R;
+  m.ringNodes.clear();
+  for (int k = 1; k < R; ++k) m.ringNodes.push_back(6 * k);
+  m.boundaryNodes = 6 * R;
+  return m;
+}
+
+void wholeRun(benchmark::State& state, const char* file) {
+  const rheo::Scenario s = bundled(file);
+  long steps = 0;
+  for (auto _ : state) {
+    rheo::Simulation sim(s);
+    sim.run();
+    steps = sim.steps();
+    benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["sim_s"] = s.integrator.tEnd;
+}
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, set1_square_n36_60s, "paper-set1-square-n36.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json")->Unit(benchmark::kMillisecond);
+
+// Wall time per simulated second over the first 2 s (the transient: the hardest part of a run).
+void perSimulatedSecond(benchmark::State& state) {
+  rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
+  s.mesh = discMesh(static_cast<int>(state.range(0)));
+  s.integrator.tEnd = 2.0;
+  s.integrator.framePeriod = 0.5;
+  int nodes = 0;
+  for (auto _ : state) {
+    rheo::Simulation sim(s);
+    nodes = sim.mesh().nodeCount();
+    sim.run();
+    benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
+  }
+  state.counters["nodes"] = nodes;
+  state.counters["wall_per_sim_s"] =
+      benchmark::Counter(1.0 / s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(perSimulatedSecond)->Arg(145)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The GUI's path: advance by a fixed 1/60 s of simulated time per frame (real-time playback).
+void interactiveFrame(benchmark::State& state) {
+  rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
+  s.integrator.tEnd = 1e5;
+  rheo::Simulation sim(s);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1.0 / 60.0;
+    sim.advanceTo(t);
+    benchmark::DoNotOptimize(sim.snapshot().nodes.front());
+    if (t > 10.0) {  // the first 10 s, transient included, over and over
+      state.PauseTiming();
+      sim.~Simulation();
+      new (&sim) rheo::Simulation(s);
+      t = 0.0;
+      state.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(interactiveFrame)->Unit(benchmark::kMicrosecond);
+
+// Final-shape error of a tolerance against a 1000x tighter reference, m (reported, not timed).
+void toleranceAccuracy(benchmark::State& state) {
+  rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
+  const double relTol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  rheo::Scenario ref = s;
+  ref.integrator.relTol = 1e-10;
+  ref.integrator.absTolPosition = 1e-13;
+  rheo::Simulation reference(ref);
+  reference.run();
+  double worst = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    s.integrator.relTol = relTol;
+    s.integrator.absTolPosition = relTol * 1e-3;
+    rheo::Simulation sim(s);
+    sim.run();
+    steps = sim.steps();
+    const auto a = sim.snapshot().nodes, b = reference.snapshot().nodes;
+    worst = 0.0;
+    for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
+  }
+  state.counters["rel_tol"] = relTol;
+  state.counters["final_error_m"] = worst;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(toleranceAccuracy)->DenseRange(2, 8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,193 @@
+// The shape editor and the scene's control points, driven through the widgets: the square preset
+// chosen from the kind box, a control point dragged on the canvas (one undo step restores it), the
+// area warning, the pose boxes, and CSV export and import of the points.
+#include "core/scenario.h"
+#include "ui/main_window.h"
+#include "ui/scenario_document.h"
+#include "ui/scene_view.h"
+#include "ui/shape_editor.h"
+#include "ui/shape_presets.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QTabBar>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace rheo;
+using namespace rheo::ui;
+
+namespace {
+void chooseKind(QComboBox* box, const QString& text) {
+  box->setFocus();
+  // Typing in a closed combo box selects the matching item and emits activated(), as a user does.
+  QTest::keyClicks(box, text);
+  QCOMPARE(box->currentText(), text);
+}
+
+void typeValue(QDoubleSpinBox* box, const QString& text) {
+  box->setFocus();
+  box->selectAll();
+  QTest::keyClicks(box, text);
+  QTest::keyClick(box, Qt::Key_Return);
+}
+}  // namespace
+
+class ShapeEditingTest : public QObject {
+  Q_OBJECT
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("RheoShapeTest"));
+    QCoreApplication::setApplicationName(QStringLiteral("tst_shape_editing"));
+  }
+
+  void draggingAControlPointChangesTheShapeAndUndoRestoresIt() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    QCOMPARE(w.editorTabs()->currentIndex(), 0);  // the desired shape's editor
+    auto* kind = w.findChild<QComboBox*>(QStringLiteral("desiredKind"));
+    QVERIFY(kind);
+    chooseKind(kind, QStringLiteral("Square"));
+    QCOMPARE(presetOf(doc->scenario().target), ShapePreset::Square);
+    const ShapeSpec square = doc->scenario().target;
+    QCOMPARE(square.points.size(), std::size_t(4));
+    SceneView* scene = w.sceneView();
+    QCOMPARE(scene->content().controlPoints.size(), std::size_t(4));
+    const std::vector<Vec2> outlineBefore = scene->content().desiredOutline;
+
+    // Drag the vertex (0.05, 0) to about (0.065, 0.01).
+    const QPoint from = scene->widgetPosition(Vec2(0.05, 0.0)).toPoint();
+    const QPoint to = scene->widgetPosition(Vec2(0.065, 0.01)).toPoint();
+    const int stepsBefore = doc->undoStack()->count();
+    QTest::mousePress(scene, Qt::LeftButton, {}, from);
+    QTest::mouseMove(scene, (from + to) / 2);
+    QTest::mouseMove(scene, to);
+    QTest::mouseRelease(scene, Qt::LeftButton, {}, to);
+
+    const ShapeSpec dragged = doc->scenario().target;
+    const double pixel = 1.0 / scene->view().pixelsPerMetre;
+    QVERIFY2((dragged.points[0] - Vec2(0.065, 0.01)).norm() < 1.5 * pixel,
+             qPrintable(QStringLiteral("(%1, %2)").arg(dragged.points[0].x()).arg(dragged.points[0].y())));
+    for (std::size_t i = 1; i < 4; ++i) QCOMPARE(dragged.points[i], square.points[i]);
+    QCOMPARE(doc->undoStack()->count(), stepsBefore + 1);  // the whole drag is one step
+    QVERIFY(doc->isDirty());
+    // The shape really changed: its area (0.05 * (0.065 + 0.05) for this kite) and the drawn outline.
+    QVERIFY(std::abs(areaOf(dragged) - 0.5 * (dragged.points[0].x() + 0.05) * 0.1 -
+                     0.5 * 0.05 * (dragged.points[0].y() * 0.0)) < 1e-3);
+    QVERIFY(areaOf(dragged) > areaOf(square) + 5e-4);
+    QVERIFY(scene->content().desiredOutline != outlineBefore);
+    QVERIFY((scene->content().controlPoints[0] - dragged.points[0]).norm() < 1e-15);
+    // The planner followed: some contact's target now lies on the moved edge, beyond x = 0.05.
+    double largestX = 0.0;
+    for (const Contact& c : doc->preview().contacts) largestX = std::max(largestX, c.target.x());
+    QVERIFY(largestX > 0.0505);
+    // The editor warns: the area no longer matches the object's.
+    auto* warning = w.findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
+    QVERIFY(warning->text().contains(QStringLiteral("differs")));
+
+    // Undo (Ctrl+Z on the window) restores the square exactly.
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(doc->scenario().target.points, square.points);
+    QCOMPARE(presetOf(doc->scenario().target), ShapePreset::Square);
+    QCOMPARE(scene->content().desiredOutline, outlineBefore);
+    QVERIFY((scene->content().controlPoints[0] - Vec2(0.05, 0.0)).norm() < 1e-15);
+    // And redo brings the drag back.
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(doc->scenario().target.points[0], dragged.points[0]);
+    // Two undos: back to the paper's ellipse, and a clean document.
+    doc->undoStack()->undo();
+    doc->undoStack()->undo();
+    QCOMPARE(int(doc->scenario().target.kind), int(ShapeKind::Ellipse));
+    QVERIFY(!doc->isDirty());
+  }
+
+  void initialShapeHandlesEditTheInitialShape() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    QTabBar* bar = w.editorTabs()->tabBar();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(1).center());
+    QCOMPARE(w.editorTabs()->currentIndex(), 1);
+    chooseKind(w.findChild<QComboBox*>(QStringLiteral("initialKind")), QStringLiteral("Polygon"));
+    QCOMPARE(int(doc->scenario().initialShape.kind), int(ShapeKind::Polygon));
+    QCOMPARE(int(doc->scenario().target.kind), int(ShapeKind::Ellipse));
+    SceneView* scene = w.sceneView();
+    QCOMPARE(scene->content().controlPoints.size(), doc->scenario().initialShape.points.size());
+    QVERIFY(!scene->content().editingDesired);
+    // The object is re-meshed from the new initial shape (a 12-gon inscribed in the circle).
+    QVERIFY(doc->preview().valid());
+    QVERIFY(doc->preview().initialArea < M_PI * 0.04 * 0.04);
+  }
+
+  void poseBoxesMoveRotateAndScale() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredRotation")), QStringLiteral("90"));
+    QVERIFY(std::abs(doc->scenario().target.rotation - M_PI / 2.0) < 1e-15);
+    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredCenterX")), QStringLiteral("5"));
+    QCOMPARE(doc->scenario().target.center.x(), 0.005);
+    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredScale")), QStringLiteral("1.2"));
+    QCOMPARE(doc->scenario().target.scale, 1.2);
+    // Rotated a quarter turn, the ellipse's long axis is vertical: the top contact's target is
+    // at y = 1.2 * 0.05 (scaled) above the centre.
+    const Contact& top = doc->preview().contacts[9];
+    QVERIFY(std::abs(top.target.y() - 0.06) < 1e-6);
+    QVERIFY(std::abs(top.target.x() - 0.005) < 1e-6);
+    // The area grows by 1.44: the warning names the difference.
+    auto* warning = w.findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
+    QVERIFY2(warning->text().contains(QStringLiteral("44.0 %")), qPrintable(warning->text()));
+    // "Scale to the object's area" brings it back within 2 %.
+    QTest::mouseClick(w.findChild<QWidget*>(QStringLiteral("desiredMatchArea")), Qt::LeftButton);
+    QVERIFY(std::abs(areaOf(doc->scenario().target) - doc->preview().initialArea) < 1e-12);
+    QVERIFY(warning->text().isEmpty());
+    QCOMPARE(doc->undoStack()->count(), 4);
+  }
+
+  void csvExportThenImportRoundTrips() {
+    MainWindow w;
+    ScenarioDocument* doc = w.document();
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("square.csv"));
+    Scenario s = doc->scenario();
+    s.target = paperSquare(0.05);
+    s.target.center = Vec2(0.002, -0.001);
+    doc->edit(s, QStringLiteral("square"));
+    ShapeEditor* editor = w.desiredEditor();
+    QCOMPARE(editor->exportCsv(path), QString());
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QByteArray text = file.readAll();
+    QVERIFY(text.startsWith("x_m,y_m\n"));
+    QCOMPARE(text.count('\n'), 5);
+    file.close();
+    // Import into a fresh ellipse: the imported polygon has the square's (posed) points and area.
+    doc->undoStack()->undo();
+    QCOMPARE(editor->importCsv(path), QString());
+    QCOMPARE(int(doc->scenario().target.kind), int(ShapeKind::Polygon));
+    QCOMPARE(doc->scenario().target.points.size(), std::size_t(4));
+    QVERIFY((doc->scenario().target.points[0] - Vec2(0.052, -0.001)).norm() < 1e-15);
+    QVERIFY(std::abs(areaOf(doc->scenario().target) - 0.005) < 1e-15);
+    // A broken file is refused with the line at fault; the shape stays.
+    const QString bad = dir.filePath(QStringLiteral("bad.csv"));
+    QFile out(bad);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write("x_m,y_m\n0,0\n0.1,oops\n0,0.1\n");
+    out.close();
+    const ShapeSpec kept = doc->scenario().target;
+    QVERIFY(editor->importCsv(bad).contains(QStringLiteral("line 3")));
+    QCOMPARE(doc->scenario().target.points, kept.points);
+  }
+};
+
+QTEST_MAIN(ShapeEditingTest)
+#include "tst_shape_editing.moc"
