@@ -86,21 +86,39 @@ private:
 
 }  // namespace
 
-class SimulationEngine {
+class ShapingEngine final : public Engine {
 public:
-  SimulationEngine(const Scenario& scenario, SetupMode mode);
+  ShapingEngine(const Scenario& scenario, SetupMode mode);
 
-  Scenario scenario;
-  Mesh mesh;
-  std::vector<Contact> contacts;
+  const Scenario& scenario() const override { return scenario_; }
+  const Mesh& mesh() const override { return mesh_; }
+  const std::vector<Contact>& contacts() const override { return contacts_; }
+  double desiredArea() const override { return desiredArea_; }
+  const std::vector<Vec2>& desiredPolygon() const override { return desiredPolygon_; }
+  double time() const override { return integrator->time(); }
+  RunStatus status() const override { return status_; }
+  const std::string& message() const override { return message_; }
+  long steps() const override { return integrator->steps(); }
+  long rhsEvaluations() const override { return integrator->rhsEvaluations(); }
+  long jacobianEvaluations() const override { return integrator->jacobianEvaluations(); }
+  std::string integratorStatistics() const override { return integrator->statistics(); }
+  RunStatus advanceTo(double t) override;
+  void requestStop() override { stopRequested = true; }
+  Snapshot snapshot() const override;
+  const Recording& recording() const override { return recording_; }
+
+private:
+  Scenario scenario_;
+  Mesh mesh_;
+  std::vector<Contact> contacts_;
   std::unique_ptr<ClosedCurve> desired;
-  std::vector<Vec2> desiredPolygon;
-  double desiredArea = 0.0;
+  std::vector<Vec2> desiredPolygon_;
+  double desiredArea_ = 0.0;
   std::unique_ptr<CoupledDynamics> dynamics;
   std::unique_ptr<StiffIntegrator> integrator;
-  RunStatus status = RunStatus::Ready;
-  std::string message;
-  Recording recording;
+  RunStatus status_ = RunStatus::Ready;
+  std::string message_;
+  Recording recording_;
   long sampleIndex = 0;
   long frameIndex = 0;
   std::atomic<bool> stopRequested{false};
@@ -110,40 +128,38 @@ public:
   double objectSize = 0.0;  // m, largest extent of the initial mesh
 
   const Eigen::VectorXd& state() const { return integrator->state(); }
-  double time() const { return integrator->time(); }
   void record(bool frameToo);
   bool checkState();
-  RunStatus advanceTo(double t);
 };
 
-SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenario(sc) {
+ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc) {
   std::unique_ptr<ClosedCurve> initial;
   try {
-    initial = makeCurve(scenario.initialShape);
+    initial = makeCurve(scenario_.initialShape);
   } catch (const std::invalid_argument& e) {
     throw ScenarioError("object.shape", e.what());
   }
   try {
-    desired = makeCurve(scenario.target);
+    desired = makeCurve(scenario_.target);
   } catch (const std::invalid_argument& e) {
     throw ScenarioError("target", e.what());
   }
   if (desired->selfIntersects()) throw ScenarioError("target", "the desired curve crosses itself");
   if (!(desired->area() > 0.0)) throw ScenarioError("target", "the desired curve encloses no area");
 
-  mesh = scenario.mesh.file.empty() ? generateMesh(*initial, scenario.mesh) : loadMeshFile(scenario.mesh.file);
-  const int nb = static_cast<int>(mesh.boundary.size());
-  desiredPolygon = desired->sample(kDesiredPolygonPoints);
-  desiredArea = desired->area();
+  mesh_ = scenario_.mesh.file.empty() ? generateMesh(*initial, scenario_.mesh) : loadMeshFile(scenario_.mesh.file);
+  const int nb = static_cast<int>(mesh_.boundary.size());
+  desiredPolygon_ = desired->sample(kDesiredPolygonPoints);
+  desiredArea_ = desired->area();
 
   // Centroid and size of the object at rest.
   Vec2 c0 = Vec2::Zero();
-  for (const Vec2& p : mesh.nodes) c0 += p;
-  c0 /= mesh.nodeCount();
-  for (const Vec2& p : mesh.nodes) objectSize = std::max(objectSize, 2.0 * (p - c0).norm());
+  for (const Vec2& p : mesh_.nodes) c0 += p;
+  c0 /= mesh_.nodeCount();
+  for (const Vec2& p : mesh_.nodes) objectSize = std::max(objectSize, 2.0 * (p - c0).norm());
 
   // Actuation points on boundary nodes.
-  const ActuatorSpec& act = scenario.actuators;
+  const ActuatorSpec& act = scenario_.actuators;
   std::vector<int> positions = act.nodes;
   if (positions.empty()) {
     if (act.count < 1) throw ScenarioError("actuators.count", "needs at least one actuator");
@@ -154,7 +170,7 @@ SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenari
     int first = 0;
     double bestGap = 1e300;
     for (int b = 0; b < nb; ++b) {
-      const Vec2 r = mesh.nodes[mesh.boundary[b]] - c0;
+      const Vec2 r = mesh_.nodes[mesh_.boundary[b]] - c0;
       const double gap = std::abs(std::remainder(std::atan2(r.y(), r.x()) - firstAngle, 2 * M_PI));
       if (gap < bestGap - 1e-12) bestGap = gap, first = b;
     }
@@ -175,13 +191,13 @@ SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenari
                                                std::to_string(positions.size()) + " actuators");
 
   std::vector<Vec2> initialPoints;
-  for (int b : positions) initialPoints.push_back(mesh.nodes[mesh.boundary[b]]);
-  const PlanResult plan = planTargets(initialPoints, *desired, scenario.planner);
+  for (int b : positions) initialPoints.push_back(mesh_.nodes[mesh_.boundary[b]]);
+  const PlanResult plan = planTargets(initialPoints, *desired, scenario_.planner);
 
   DynamicsModel model;
   for (size_t c = 0; c < positions.size(); ++c) {
     Contact contact;
-    contact.node = mesh.boundary[positions[c]];
+    contact.node = mesh_.boundary[positions[c]];
     contact.initial = initialPoints[c];
     const Vec2 r = contact.initial - c0;
     contact.angleDeg = std::atan2(r.y(), r.x()) * 180.0 / M_PI;
@@ -214,41 +230,41 @@ SimulationEngine::SimulationEngine(const Scenario& sc, SetupMode mode) : scenari
     h.node = contact.node;
     h.target = contact.target;
     model.held.push_back(h);
-    contacts.push_back(contact);
+    contacts_.push_back(contact);
   }
-  model.mesh = mesh;
-  model.plant = scenario.plant;
-  model.model = scenario.model;
-  model.kp = scenario.controller.kp;
-  model.kd = scenario.controller.kd;
-  model.robust = scenario.controller.robust;
+  model.mesh = mesh_;
+  model.plant = scenario_.plant;
+  model.model = scenario_.model;
+  model.kp = scenario_.controller.kp;
+  model.kd = scenario_.controller.kd;
+  model.robust = scenario_.controller.robust;
   dynamics = std::make_unique<CoupledDynamics>(std::move(model));
 
-  for (const Contact& c : contacts)
+  for (const Contact& c : contacts_)
     if (!c.reachable) {
-      status = RunStatus::Error;
-      message = "a target is out of reach; the run cannot start";
+      status_ = RunStatus::Error;
+      message_ = "a target is out of reach; the run cannot start";
     }
 
-  const IntegratorSpec& is = scenario.integrator;
+  const IntegratorSpec& is = scenario_.integrator;
   StiffIntegrator::Options options;
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
   options.setupEveryStep = std::getenv("RHEO_SETUP1") != nullptr;
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
-  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh.nodeCount()).setConstant(is.absTolPosition / 1.0);
+  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount()).setConstant(is.absTolPosition / 1.0);
   const CoupledDynamics* dyn = dynamics.get();
   integrator = std::make_unique<StiffIntegrator>(
       dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
       [dyn](double, const double* y, SparseMatrix& J) { return dyn->jacobian(y, J); }, options);
   ydot.resize(dynamics->size());
-  boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon);
+  boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon_);
   record(true);
 }
 
-void SimulationEngine::record(bool frameToo) {
+void ShapingEngine::record(bool frameToo) {
   const Eigen::VectorXd& y = state();
-  const int N = mesh.nodeCount();
+  const int N = mesh_.nodeCount();
   Sample s;
   s.t = time();
   // Contact force = m pdd - F_int. pdd comes from the integrator's polynomial (the arms need not be
@@ -256,32 +272,32 @@ void SimulationEngine::record(bool frameToo) {
   if (!integrator->derivative(s.t, ydot)) dynamics->rhs(y.data(), ydot.data());
   const int vOffset = dynamics->velocityOffset();
   double sq = 0.0;
-  for (size_t c = 0; c < contacts.size(); ++c) {
-    const int node = contacts[c].node;
-    sq += (y.segment<2>(2 * node) - contacts[c].target).squaredNorm();
+  for (size_t c = 0; c < contacts_.size(); ++c) {
+    const int node = contacts_[c].node;
+    sq += (y.segment<2>(2 * node) - contacts_[c].target).squaredNorm();
     const Vec2 pdd = ydot.segment<2>(vOffset + 2 * node);
-    s.contactForce.push_back(scenario.plant.nodeMass * pdd - dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
+    s.contactForce.push_back(scenario_.plant.nodeMass * pdd - dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
   }
-  s.rmsError = contacts.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts.size()));
+  s.rmsError = contacts_.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts_.size()));
   std::vector<Vec2> boundary;
-  boundary.reserve(mesh.boundary.size());
-  for (int b : mesh.boundary) boundary.push_back(y.segment<2>(2 * b));
+  boundary.reserve(mesh_.boundary.size());
+  for (int b : mesh_.boundary) boundary.push_back(y.segment<2>(2 * b));
   s.area = polygonArea(boundary);
-  s.areaError = std::abs(s.area - desiredArea);
+  s.areaError = std::abs(s.area - desiredArea_);
   s.boundaryError = boundaryDistance->meanDistance(boundary);
   // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
   Vec2 c = Vec2::Zero(), c0 = Vec2::Zero();
-  for (int n = 0; n < N; ++n) c += y.segment<2>(2 * n), c0 += mesh.nodes[n];
+  for (int n = 0; n < N; ++n) c += y.segment<2>(2 * n), c0 += mesh_.nodes[n];
   c /= N;
   c0 /= N;
   double sinSum = 0.0, cosSum = 0.0;
   for (int n = 0; n < N; ++n) {
-    const Vec2 a = mesh.nodes[n] - c0, b = y.segment<2>(2 * n) - c;
+    const Vec2 a = mesh_.nodes[n] - c0, b = y.segment<2>(2 * n) - c;
     cosSum += a.dot(b);
     sinSum += a.x() * b.y() - a.y() * b.x();
   }
   s.pose = Eigen::Vector3d(c.x(), c.y(), std::atan2(sinSum, cosSum));
-  recording.samples.push_back(std::move(s));
+  recording_.samples.push_back(std::move(s));
 
   if (!frameToo) return;
   dynamics->contactReadings(y.data(), readings);
@@ -294,21 +310,21 @@ void SimulationEngine::record(bool frameToo) {
     f.armAngles.push_back(static_cast<float>(r.q.x()));
     f.armAngles.push_back(static_cast<float>(r.q.y()));
   }
-  recording.frames.push_back(std::move(f));
+  recording_.frames.push_back(std::move(f));
 }
 
-bool SimulationEngine::checkState() {
+bool ShapingEngine::checkState() {
   const Eigen::VectorXd& y = state();
   if (!y.allFinite()) {
-    status = RunStatus::Diverged;
-    message = "the state became non-finite at t = " + fmt(time(), 6) + " s";
+    status_ = RunStatus::Diverged;
+    message_ = "the state became non-finite at t = " + fmt(time(), 6) + " s";
     return false;
   }
-  for (int n = 0; n < mesh.nodeCount(); ++n) {
-    const double moved = (y.segment<2>(2 * n) - mesh.nodes[n]).norm();
+  for (int n = 0; n < mesh_.nodeCount(); ++n) {
+    const double moved = (y.segment<2>(2 * n) - mesh_.nodes[n]).norm();
     if (moved > 10.0 * objectSize) {
-      status = RunStatus::Diverged;
-      message = "the object exploded at t = " + fmt(time(), 6) + " s: node " + std::to_string(n) + " moved " +
+      status_ = RunStatus::Diverged;
+      message_ = "the object exploded at t = " + fmt(time(), 6) + " s: node " + std::to_string(n) + " moved " +
                 fmt(moved) + " m";
       return false;
     }
@@ -316,11 +332,11 @@ bool SimulationEngine::checkState() {
   return true;
 }
 
-RunStatus SimulationEngine::advanceTo(double tRequested) {
-  if (status == RunStatus::Error || status == RunStatus::Diverged || status == RunStatus::Finished) return status;
-  const IntegratorSpec& is = scenario.integrator;
+RunStatus ShapingEngine::advanceTo(double tRequested) {
+  if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished) return status_;
+  const IntegratorSpec& is = scenario_.integrator;
   const double tEnd = std::min(tRequested, is.tEnd);
-  status = RunStatus::Running;
+  status_ = RunStatus::Running;
   stopRequested = false;
   while (!stopRequested) {
     const double nextSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
@@ -328,52 +344,58 @@ RunStatus SimulationEngine::advanceTo(double tRequested) {
     if (!integrator->advanceTo(std::min(nextSample, is.tEnd))) {
       const int arm = dynamics->lastFailedContact();
       if (arm >= 0 && integrator->error().find("recoverable") != std::string::npos) {
-        status = RunStatus::Error;
-        message = armName(arm, contacts[arm]) + " could not follow its node at t = " + fmt(time(), 6) +
+        status_ = RunStatus::Error;
+        message_ = armName(arm, contacts_[arm]) + " could not follow its node at t = " + fmt(time(), 6) +
                   " s (out of reach or singular): " + integrator->error();
       } else {
-        status = RunStatus::Diverged;
-        message = "the integrator failed at t = " + fmt(time(), 6) + " s: " + integrator->error();
+        status_ = RunStatus::Diverged;
+        message_ = "the integrator failed at t = " + fmt(time(), 6) + " s: " + integrator->error();
       }
-      return status;
+      return status_;
     }
-    if (!checkState()) return status;
+    if (!checkState()) return status_;
     ++sampleIndex;
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
     const bool frame = time() >= nextFrame - 1e-9 * is.samplePeriod;
     if (frame) ++frameIndex;
     record(frame);
   }
-  if (time() >= is.tEnd - 1e-9 * is.samplePeriod) status = RunStatus::Finished;
-  else status = RunStatus::Ready;
-  return status;
+  if (time() >= is.tEnd - 1e-9 * is.samplePeriod) status_ = RunStatus::Finished;
+  else status_ = RunStatus::Ready;
+  return status_;
+}
+
+std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode) {
+  return std::make_unique<ShapingEngine>(scenario, mode);
 }
 
 Simulation::Simulation(const Scenario& scenario, SetupMode mode)
-    : engine_(std::make_unique<SimulationEngine>(scenario, mode)) {}
+    : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode)
+                                                           : makeShapingEngine(scenario, mode)) {}
 Simulation::~Simulation() = default;
-const Scenario& Simulation::scenario() const { return engine_->scenario; }
-const Mesh& Simulation::mesh() const { return engine_->mesh; }
-const std::vector<Contact>& Simulation::contacts() const { return engine_->contacts; }
-double Simulation::desiredArea() const { return engine_->desiredArea; }
-const std::vector<Vec2>& Simulation::desiredPolygon() const { return engine_->desiredPolygon; }
+const Scenario& Simulation::scenario() const { return engine_->scenario(); }
+const Mesh& Simulation::mesh() const { return engine_->mesh(); }
+const std::vector<Contact>& Simulation::contacts() const { return engine_->contacts(); }
+double Simulation::desiredArea() const { return engine_->desiredArea(); }
+const std::vector<Vec2>& Simulation::desiredPolygon() const { return engine_->desiredPolygon(); }
 double Simulation::time() const { return engine_->time(); }
-RunStatus Simulation::status() const { return engine_->status; }
-const std::string& Simulation::message() const { return engine_->message; }
-long Simulation::steps() const { return engine_->integrator->steps(); }
-long Simulation::rhsEvaluations() const { return engine_->integrator->rhsEvaluations(); }
-long Simulation::jacobianEvaluations() const { return engine_->integrator->jacobianEvaluations(); }
-std::string Simulation::integratorStatistics() const { return engine_->integrator->statistics(); }
+RunStatus Simulation::status() const { return engine_->status(); }
+const std::string& Simulation::message() const { return engine_->message(); }
+long Simulation::steps() const { return engine_->steps(); }
+long Simulation::rhsEvaluations() const { return engine_->rhsEvaluations(); }
+long Simulation::jacobianEvaluations() const { return engine_->jacobianEvaluations(); }
+std::string Simulation::integratorStatistics() const { return engine_->integratorStatistics(); }
 RunStatus Simulation::advanceTo(double t) { return engine_->advanceTo(t); }
-void Simulation::requestStop() { engine_->stopRequested = true; }
-const Recording& Simulation::recording() const { return engine_->recording; }
+void Simulation::requestStop() { engine_->requestStop(); }
+const Recording& Simulation::recording() const { return engine_->recording(); }
+Snapshot Simulation::snapshot() const { return engine_->snapshot(); }
 
-Snapshot Simulation::snapshot() const {
-  const SimulationEngine& e = *engine_;
+Snapshot ShapingEngine::snapshot() const {
+  const ShapingEngine& e = *this;
   const Eigen::VectorXd& y = e.state();
   Snapshot s;
   s.t = e.time();
-  const int N = e.mesh.nodeCount();
+  const int N = e.mesh_.nodeCount();
   for (int n = 0; n < N; ++n) {
     s.nodes.push_back(y.segment<2>(2 * n));
     s.velocities.push_back(y.segment<2>(2 * N + 2 * n));

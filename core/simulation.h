@@ -9,6 +9,7 @@
 #include "core/recording.h"
 #include "core/scenario.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,18 @@ struct Contact {
   bool reachable = true;      // the target is inside the arm's workspace
 };
 
+/// The pick-and-place work cell for drawing: tray walls, path, finger size (empty for shaping).
+struct WorkCellGeometry {
+  std::vector<std::array<Vec2, 4>> walls;  // m, corners of each tray wall, counter-clockwise
+  std::vector<Vec2> path;                  // m, the gripper centre's path
+  double fingertipRadius = 0.0;            // m
+  Vec2 pick = Vec2::Zero(), place = Vec2::Zero();  // m
+};
+
+/// Run: every problem throws. Preview (editors): an unreachable target is only marked
+/// (Contact::reachable = false) so it can be drawn, and advanceTo() refuses to run.
+enum class SetupMode { Run, Preview };
+
 /// The current state in a form for drawing and checking.
 struct Snapshot {
   double t = 0.0;                         // s
@@ -38,13 +51,38 @@ struct Snapshot {
   std::vector<Vec2> contactForce;         // N, exerted on the object by each contact
   std::vector<Eigen::Vector2d> armAngles; // rad per arm
   std::vector<Eigen::Vector2d> armTorques;// N m per arm
+  std::vector<FingerSample> fingers;      // pick and place only
 };
 
-class SimulationEngine;  // the integrator and dynamics, core/simulation.cpp
+/// What a run is, behind Simulation: shaping by arms (core/simulation.cpp) or pick and place by a
+/// three-finger gripper (core/pick_and_place.cpp). Simulation forwards every call.
+class Engine {
+public:
+  virtual ~Engine() = default;
+  virtual const Scenario& scenario() const = 0;
+  virtual const Mesh& mesh() const = 0;
+  virtual const std::vector<Contact>& contacts() const = 0;
+  virtual double desiredArea() const = 0;
+  virtual const std::vector<Vec2>& desiredPolygon() const = 0;
+  virtual double time() const = 0;
+  virtual RunStatus status() const = 0;
+  virtual const std::string& message() const = 0;
+  virtual long steps() const = 0;
+  virtual long rhsEvaluations() const = 0;
+  virtual long jacobianEvaluations() const = 0;
+  virtual std::string integratorStatistics() const = 0;
+  virtual RunStatus advanceTo(double t) = 0;
+  virtual void requestStop() = 0;
+  virtual Snapshot snapshot() const = 0;
+  virtual const Recording& recording() const = 0;
+  virtual const WorkCellGeometry* workCell() const { return nullptr; }
+};
 
-/// Run: every problem throws. Preview (editors): an unreachable target is only marked
-/// (Contact::reachable = false) so it can be drawn, and advanceTo() refuses to run.
-enum class SetupMode { Run, Preview };
+std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode);
+/// Defined in core/pick_and_place.cpp.
+std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode);
+
+
 
 class Simulation {
 public:
@@ -85,9 +123,11 @@ public:
 
   Snapshot snapshot() const;
   const Recording& recording() const;
+  /// The work cell of a pick-and-place run, nullptr for shaping.
+  const WorkCellGeometry* workCell() const { return engine_->workCell(); }
 
 private:
-  std::unique_ptr<SimulationEngine> engine_;
+  std::unique_ptr<Engine> engine_;
 };
 
 }  // namespace rheo

@@ -147,8 +147,8 @@ private slots:
   }
 
   void divergingRunStopsAndKeepsItsRecord() {
-    // Gains far beyond what the tolerances resolve, with a step cap the integrator cannot honour:
-    // whatever the failure mode, the run must stop with status diverged (exit 1) and keep the samples.
+    // Gains far beyond what the loose tolerances resolve: the integrator fails within milliseconds;
+    // the run must stop with status diverged (exit 1), say why, and keep what it recorded.
     QTemporaryDir dir;
     const QString path = writeScenario(dir, "wild.json", R"({"format": "rheoshape-scenario", "version": 1,
         "controller": {"kp_per_s2": 1e12, "kd_per_s": 1e-3},
@@ -157,7 +157,6 @@ private slots:
     QFile summaryFile(dir.filePath("o/summary.json"));
     QVERIFY2(summaryFile.open(QIODevice::ReadOnly), qPrintable(r.err));
     const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
-    if (summary["status"].toString() == "ok") QSKIP("this configuration did not diverge; nothing to check");
     QCOMPARE(r.exitCode, 1);
     QCOMPARE(summary["status"].toString(), QString("diverged"));
     QVERIFY(!summary["message"].toString().isEmpty());
