@@ -36,16 +36,23 @@ else
 fi
 
 # A file the compilation database does not know (added after the last configure) would be checked with
-# no include paths and fail with confusing errors; say what to do instead.
-missing=0
-for f in "${files[@]}"; do
-  abs=$(realpath "$f")
-  if ! grep -qF "\"file\": \"$abs\"" "$build/compile_commands.json"; then
-    echo "error: $abs is not in $build/compile_commands.json: re-run cmake on $build" >&2
-    missing=1
-  fi
-done
-[ "$missing" -eq 0 ] || exit 2
+# no include paths and fail with confusing errors: configure again once, then insist.
+not_in_database() {
+  local f abs
+  for f in "${files[@]}"; do
+    abs=$(realpath "$f")
+    grep -qF "\"file\": \"$abs\"" "$build/compile_commands.json" || echo "$abs"
+  done
+}
+if [ -n "$(not_in_database)" ]; then
+  echo "new sources since the last configure: re-running cmake on $build"
+  cmake "$build" >/dev/null || exit 2
+fi
+missing=$(not_in_database)
+if [ -n "$missing" ]; then
+  echo "error: not in $build/compile_commands.json (not built by this build folder?): $missing" >&2
+  exit 2
+fi
 
 logs=$(mktemp -d /tmp/rheoshape-clang-tidy.XXXXXX)
 trap 'rm -rf "$logs"' EXIT

@@ -78,28 +78,28 @@ private slots:
     for (std::size_t i = 1; i < 4; ++i) QCOMPARE(dragged.points[i], square.points[i]);
     QCOMPARE(doc->undoStack()->count(), stepsBefore + 1);  // the whole drag is one step
     QVERIFY(doc->isDirty());
-    // The shape really changed: its area (0.05 * (0.065 + 0.05) for this kite) and the drawn outline.
-    QVERIFY(std::abs(areaOf(dragged) - 0.5 * (dragged.points[0].x() + 0.05) * 0.1 -
-                     0.5 * 0.05 * (dragged.points[0].y() * 0.0)) < 1e-3);
+    // The shape really changed: its area (the curve's own formula against the shoelace formula of
+    // the degree-1 B-spline's control polygon) and the drawn outline.
+    QVERIFY(std::abs(areaOf(dragged) - polygonArea(posedControlPoints(dragged))) < 1e-15);
     QVERIFY(areaOf(dragged) > areaOf(square) + 5e-4);
     QVERIFY(scene->content().desiredOutline != outlineBefore);
     QVERIFY((scene->content().controlPoints[0] - dragged.points[0]).norm() < 1e-15);
-    // The planner followed: some contact's target now lies on the moved edge, beyond x = 0.05.
-    double largestX = 0.0;
-    for (const Contact& c : doc->preview().contacts) largestX = std::max(largestX, c.target.x());
-    QVERIFY(largestX > 0.0505);
+    // The planner followed: every target lies on the new outline, and the ones near 0 degrees moved.
+    const std::vector<Vec2> kite = posedControlPoints(dragged);
+    for (const Contact& c : doc->preview().contacts) QVERIFY(distanceToPolygon(c.target, kite) < 1e-9);
+    QVERIFY(distanceToPolygon(doc->preview().contacts[0].target, posedControlPoints(square)) > 1e-3);
     // The editor warns: the area no longer matches the object's.
     auto* warning = w.findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
     QVERIFY(warning->text().contains(QStringLiteral("differs")));
 
-    // Undo (Ctrl+Z on the window) restores the square exactly.
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    // Undo (its shortcut typed on the window) restores the square exactly.
+    QTest::keySequence(&w, w.findChild<QAction*>(QStringLiteral("undoAction"))->shortcut());
     QCOMPARE(doc->scenario().target.points, square.points);
     QCOMPARE(presetOf(doc->scenario().target), ShapePreset::Square);
     QCOMPARE(scene->content().desiredOutline, outlineBefore);
     QVERIFY((scene->content().controlPoints[0] - Vec2(0.05, 0.0)).norm() < 1e-15);
     // And redo brings the drag back.
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QTest::keySequence(&w, w.findChild<QAction*>(QStringLiteral("redoAction"))->shortcut());
     QCOMPARE(doc->scenario().target.points[0], dragged.points[0]);
     // Two undos: back to the paper's ellipse, and a clean document.
     doc->undoStack()->undo();
@@ -138,11 +138,13 @@ private slots:
     QCOMPARE(doc->scenario().target.center.x(), 0.005);
     typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredScale")), QStringLiteral("1.2"));
     QCOMPARE(doc->scenario().target.scale, 1.2);
-    // Rotated a quarter turn, the ellipse's long axis is vertical: the top contact's target is
-    // at y = 1.2 * 0.05 (scaled) above the centre.
-    const Contact& top = doc->preview().contacts[9];
-    QVERIFY(std::abs(top.target.y() - 0.06) < 1e-6);
-    QVERIFY(std::abs(top.target.x() - 0.005) < 1e-6);
+    // Rotated a quarter turn, scaled 1.2 and moved 5 mm: every target lies on the ellipse with
+    // the long semi-axis 1.2 * 0.05 vertical and the short 1.2 * 0.032 horizontal about (0.005, 0).
+    for (const Contact& c : doc->preview().contacts) {
+      const double u = (c.target.x() - 0.005) / (1.2 * 0.032);
+      const double v = c.target.y() / (1.2 * 0.05);
+      QVERIFY(std::abs(u * u + v * v - 1.0) < 1e-9);
+    }
     // The area grows by 1.44: the warning names the difference.
     auto* warning = w.findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
     QVERIFY2(warning->text().contains(QStringLiteral("44.0 %")), qPrintable(warning->text()));

@@ -1,0 +1,123 @@
+// A run driven from the window: the end time typed into the parameters, F5 to run, and the live
+// plots checked against the engine run standalone; then the replay slider and the log axis.
+#include "core/simulation.h"
+#include "ui/main_window.h"
+#include "ui/plots_panel.h"
+#include "ui/replay_bar.h"
+#include "ui/scenario_document.h"
+#include "ui/scene_view.h"
+#include "ui/simulation_controller.h"
+#include "ui/time_series_plot.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QLogValueAxis>
+#include <QSlider>
+#include <QTabBar>
+#include <QTabWidget>
+#include <QtTest>
+
+using namespace rheo;
+using namespace rheo::ui;
+
+class LiveRunTest : public QObject {
+  Q_OBJECT
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("RheoShapeTest"));
+    QCoreApplication::setApplicationName(QStringLiteral("tst_live_run"));
+  }
+
+  void runToTwoSecondsFillsThePlotsWithTheEnginesValues() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    SimulationController* controller = w.controller();
+
+    // End time 2 s, typed into the Parameters tab.
+    QTabBar* bar = w.editorTabs()->tabBar();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
+    auto* tEnd = w.findChild<QDoubleSpinBox*>(QStringLiteral("tEnd"));
+    QVERIFY(tEnd);
+    tEnd->setFocus();
+    tEnd->selectAll();
+    QTest::keyClicks(tEnd, QStringLiteral("2"));
+    QTest::keyClick(tEnd, Qt::Key_Return);
+    QCOMPARE(doc->scenario().integrator.tEnd, 2.0);
+    QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
+
+    QTest::keyClick(&w, Qt::Key_F5);  // Run
+    QCOMPARE(controller->state(), SimulationController::State::Running);
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Finished, 300000);
+    QCoreApplication::processEvents();
+
+    // The engine on its own, same scenario.
+    Simulation reference(doc->scenario());
+    QCOMPARE(reference.run(), RunStatus::Finished);
+    const std::vector<Sample>& expected = reference.recording().samples;
+    QCOMPARE(expected.size(), std::size_t(201));  // t = 0, 0.01, ..., 2
+
+    const TimeSeriesPlot* rms = w.plots()->rmsPlot();
+    const QVector<QPointF> data = rms->traceData(QStringLiteral("rms"));
+    QCOMPARE(data.size(), qsizetype(expected.size()));
+    QCOMPARE(data.last().x(), expected.back().t);
+    QCOMPARE(data.last().y(), expected.back().rmsError);  // exactly: same scenario, same engine
+    for (qsizetype i = 0; i < data.size(); ++i) QCOMPARE(data[i].y(), expected[static_cast<std::size_t>(i)].rmsError);
+    w.plots()->rmsPlot()->refreshNow();
+    QCOMPARE(rms->displayedData(QStringLiteral("rms")).last().y(), expected.back().rmsError);
+    // The paper's behaviour at the contacts: the error has fallen by orders of magnitude in 2 s.
+    QVERIFY(expected.back().rmsError < 1e-3 * expected.front().rmsError);
+
+    QCOMPARE(w.plots()->areaPlot()->traceData(QStringLiteral("area")).last().y(), expected.back().areaError);
+    const QStringList forces = w.plots()->forcesPlot()->traceKeys();
+    QCOMPARE(forces.size(), 3);  // 0, 50 and 90 degrees
+    for (int c : {0, 5, 9}) {
+      const QVector<QPointF> f = w.plots()->forcesPlot()->traceData(QStringLiteral("force:%1").arg(c));
+      QCOMPARE(f.size(), qsizetype(expected.size()));
+      QCOMPARE(f.last().y(), expected.back().contactForce[static_cast<std::size_t>(c)].norm());
+    }
+    // The scene shows the final state, the status line the time.
+    const Snapshot snapshot = reference.snapshot();
+    QCOMPARE(w.sceneView()->content().nodes.size(), snapshot.nodes.size());
+    for (std::size_t n = 0; n < snapshot.nodes.size(); ++n)
+      QCOMPARE(w.sceneView()->content().nodes[n], snapshot.nodes[n]);
+    QCOMPARE(controller->time(), 2.0);
+
+    // Replay: the slider scrubs the frames; the scene and the plots' cursor follow.
+    const auto& frames = controller->recording().frames;
+    QCOMPARE(frames.size(), reference.recording().frames.size());
+    QSlider* slider = w.replayBar()->slider();
+    QVERIFY(slider->isEnabled());
+    slider->setFocus();
+    QTest::keyClick(slider, Qt::Key_Home);
+    for (int i = 0; i < 10; ++i) QTest::keyClick(slider, Qt::Key_Right);
+    QCOMPARE(w.replayBar()->currentFrame().value_or(-1), 10);
+    const Frame& frame = frames[10];
+    QCOMPARE(w.sceneView()->content().nodes[7], Vec2(frame.nodes[14], frame.nodes[15]));
+    QCOMPARE(w.plots()->rmsPlot()->cursorTime().value_or(-1.0), frame.t);
+    QCOMPARE(frame.t, 0.5);
+
+    // The log axis: the RMS error spans several decades.
+    auto* log = w.findChild<QCheckBox*>(QStringLiteral("rmsLogBox"));
+    QTest::mouseClick(log, Qt::LeftButton, {}, QPoint(8, log->height() / 2));
+    QVERIFY(w.plots()->rmsPlot()->isLogarithmic());
+    const auto axes = w.plots()->rmsPlot()->chart()->axes(Qt::Vertical);
+    QCOMPARE(axes.size(), 1);
+    auto* logAxis = qobject_cast<QLogValueAxis*>(axes.first());
+    QVERIFY(logAxis);
+    QVERIFY(logAxis->min() <= expected.back().rmsError);
+    QVERIFY(logAxis->max() >= expected.front().rmsError);
+
+    // A new run (Reset) keeps this one as an earlier run in every plot.
+    QTest::keyClick(&w, Qt::Key_F8);
+    QTRY_VERIFY(w.plots()->rmsPlot()->archivedRunCount() == 1);
+    QCOMPARE(w.plots()->rmsPlot()->traceData(QStringLiteral("rms")).size(), qsizetype(1));
+    QVERIFY(w.plots()->rmsPlot()->archivedTraceNames().first().contains(QStringLiteral("36 act.")));
+  }
+};
+
+QTEST_MAIN(LiveRunTest)
+#include "tst_live_run.moc"
