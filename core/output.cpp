@@ -19,7 +19,7 @@ std::string num(double v) {
   return std::string(buffer, result.ptr);
 }
 
-constexpr int kDesiredShapePoints = 720;
+constexpr int kDesiredShapePoints = 512;  // divides the 4096-point polygon: keeps polygon corners
 
 }  // namespace
 

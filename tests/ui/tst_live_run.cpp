@@ -56,7 +56,7 @@ private slots:
 
     // The engine on its own, same scenario.
     Simulation reference(doc->scenario());
-    QCOMPARE(reference.run(), RunStatus::Finished);
+    QCOMPARE(int(reference.run()), int(RunStatus::Finished));
     const std::vector<Sample>& expected = reference.recording().samples;
     QCOMPARE(expected.size(), std::size_t(201));  // t = 0, 0.01, ..., 2
 
