@@ -6,52 +6,80 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 namespace rheo {
 namespace {
 
-// Shortest text that reads back as the same double.
-std::string num(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
+// CSV text built by appending to one string: forces.csv of a 200 s run has 720 000 rows.
+class CsvText {
+public:
+  explicit CsvText(const char* header, std::size_t rows) {
+    text_.reserve(rows * 64 + 128);
+    text_ += header;
+    text_ += '\n';
+  }
+  // The shortest text that reads back as the same double.
+  CsvText& num(double v) {
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+    text_.append(buffer, result.ptr);
+    return *this;
+  }
+  CsvText& integer(long v) {
+    char buffer[24];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+    text_.append(buffer, result.ptr);
+    return *this;
+  }
+  CsvText& text(const char* t) {
+    text_ += t;
+    return *this;
+  }
+  CsvText& comma() {
+    text_ += ',';
+    return *this;
+  }
+  void endRow() { text_ += '\n'; }
+  std::string take() { return std::move(text_); }
+
+private:
+  std::string text_;
+};
 
 constexpr int kDesiredShapePoints = 512;  // divides the 4096-point polygon: keeps polygon corners
 
 }  // namespace
 
 std::string timeseriesCsv(const Simulation& sim) {
-  std::ostringstream out;
-  out << "t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad\n";
-  for (const Sample& s : sim.recording().samples)
-    out << num(s.t) << ',' << num(s.rmsError) << ',' << num(s.area) << ',' << num(s.areaError) << ','
-        << num(s.boundaryError) << ',' << num(s.pose.x()) << ',' << num(s.pose.y()) << ',' << num(s.pose.z()) << '\n';
-  return out.str();
+  const auto& samples = sim.recording().samples;
+  CsvText out("t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad", samples.size());
+  for (const Sample& s : samples) {
+    out.num(s.t).comma().num(s.rmsError).comma().num(s.area).comma().num(s.areaError).comma().num(s.boundaryError);
+    out.comma().num(s.pose.x()).comma().num(s.pose.y()).comma().num(s.pose.z()).endRow();
+  }
+  return out.take();
 }
 
 std::string forcesCsv(const Simulation& sim) {
-  std::ostringstream out;
-  out << "t_s,contact,angle_deg,fx_N,fy_N,f_N\n";
   const auto& contacts = sim.contacts();
-  for (const Sample& s : sim.recording().samples)
+  const auto& samples = sim.recording().samples;
+  CsvText out("t_s,contact,angle_deg,fx_N,fy_N,f_N", samples.size() * contacts.size());
+  for (const Sample& s : samples)
     for (size_t c = 0; c < s.contactForce.size() && c < contacts.size(); ++c) {
       const Vec2& f = s.contactForce[c];
-      out << num(s.t) << ',' << c << ',' << num(contacts[c].angleDeg) << ',' << num(f.x()) << ',' << num(f.y()) << ','
-          << num(f.norm()) << '\n';
+      out.num(s.t).comma().integer(static_cast<long>(c)).comma().num(contacts[c].angleDeg).comma();
+      out.num(f.x()).comma().num(f.y()).comma().num(f.norm()).endRow();
     }
-  return out.str();
+  return out.take();
 }
 
 std::string shapesCsv(const Simulation& sim) {
-  std::ostringstream out;
-  out << "kind,index,x_m,y_m\n";
   const Mesh& mesh = sim.mesh();
+  CsvText out("kind,index,x_m,y_m", 4 * mesh.boundary.size() + kDesiredShapePoints);
   auto write = [&out](const char* kind, const std::vector<Vec2>& points) {
     for (size_t k = 0; k < points.size(); ++k)
-      out << kind << ',' << k << ',' << num(points[k].x()) << ',' << num(points[k].y()) << '\n';
+      out.text(kind).comma().integer(static_cast<long>(k)).comma().num(points[k].x()).comma().num(points[k].y()).endRow();
   };
   write("initial", mesh.boundaryPolygon(mesh.nodes));
   const auto& dense = sim.desiredPolygon();
@@ -64,7 +92,7 @@ std::string shapesCsv(const Simulation& sim) {
   for (const Contact& c : sim.contacts()) initial.push_back(c.initial), target.push_back(c.target);
   write("contact_initial", initial);
   write("contact_target", target);
-  return out.str();
+  return out.take();
 }
 
 std::string summaryJson(const Simulation& sim, const RunInfo& info) {

@@ -568,7 +568,10 @@ void readIntegrator(const Json& v, const std::string& path, IntegratorSpec& i) {
 
 void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
   const Section s(v, path, {"friction_coefficient", "grip_force_N", "gravity_m_per_s2", "fingertip_radius_m",
-                            "shape_control", "pick_position_m", "place_position_m", "duration_s"});
+                            "shape_control", "pick_position_m", "place_position_m", "duration_s", "open_radius_m",
+                            "waypoints_m", "approach_s", "close_s", "squeeze_s", "lift_s", "carry_s", "lower_s",
+                            "open_s", "walls_m", "penetration_tolerance_m", "shape_kp_N_per_m",
+                            "shape_kd_Ns_per_m", "stick_stiffness_N_per_m", "macro_step_s"});
   s.number("friction_coefficient", g.frictionCoefficient);
   s.number("grip_force_N", g.gripForce);
   s.number("gravity_m_per_s2", g.gravity);
@@ -577,6 +580,33 @@ void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
   s.vec2("pick_position_m", g.pickPosition);
   s.vec2("place_position_m", g.placePosition);
   s.number("duration_s", g.duration);
+  s.number("open_radius_m", g.openRadius);
+  if (const Json* w = s.find("waypoints_m")) g.waypoints = toVec2List(*w, s.path("waypoints_m"));
+  s.number("approach_s", g.approachTime);
+  s.number("close_s", g.closeTime);
+  s.number("squeeze_s", g.squeezeTime);
+  s.number("lift_s", g.liftTime);
+  s.number("carry_s", g.carryTime);
+  s.number("lower_s", g.lowerTime);
+  s.number("open_s", g.openTime);
+  if (const Json* walls = s.find("walls_m")) {
+    // Each wall is [[x_min, y_min], [x_max, y_max]].
+    const std::string wallsPath = s.path("walls_m");
+    if (!walls->is_array()) fail(wallsPath, "expected an array of walls [[x_min, y_min], [x_max, y_max]], got " + describe(*walls));
+    g.walls.clear();
+    for (std::size_t k = 0; k < walls->size(); ++k) {
+      const std::string wallPath = element(wallsPath, k);
+      const std::vector<Vec2> corners = toVec2List((*walls)[k], wallPath);
+      if (corners.size() != 2) fail(wallPath, "expected two corners [[x_min, y_min], [x_max, y_max]], got " +
+                                                  std::to_string(corners.size()));
+      g.walls.push_back(TrayWall{corners[0], corners[1]});
+    }
+  }
+  s.number("penetration_tolerance_m", g.penetrationTolerance);
+  s.number("shape_kp_N_per_m", g.shapeKp);
+  s.number("shape_kd_Ns_per_m", g.shapeKd);
+  s.number("stick_stiffness_N_per_m", g.stickStiffness);
+  s.number("macro_step_s", g.macroStep);
 }
 
 std::string typeName(ScenarioType type) { return type == ScenarioType::PickAndPlace ? "pick_and_place" : "shaping"; }
@@ -731,6 +761,33 @@ void validateGripper(const GripperSpec& g) {
   requireFinite(g.placePosition, "gripper.place_position_m");
   require(g.duration > 0.0 && g.duration <= kMaxEndTime, "gripper.duration_s",
           "must be in (0, 1e5] s, got " + numberText(g.duration));
+  require(g.openRadius > g.fingertipRadius, "gripper.open_radius_m",
+          "must be larger than fingertip_radius_m (" + numberText(g.fingertipRadius) + "), got " + numberText(g.openRadius));
+  for (std::size_t k = 0; k < g.waypoints.size(); ++k) requireFinite(g.waypoints[k], element("gripper.waypoints_m", k));
+  const std::pair<const char*, double> phases[] = {{"gripper.approach_s", g.approachTime}, {"gripper.close_s", g.closeTime},
+                                                   {"gripper.squeeze_s", g.squeezeTime},   {"gripper.lift_s", g.liftTime},
+                                                   {"gripper.carry_s", g.carryTime},       {"gripper.lower_s", g.lowerTime},
+                                                   {"gripper.open_s", g.openTime}};
+  double total = 0.0;
+  for (const auto& [name, time] : phases) {
+    requirePositive(time, name);
+    total += time;
+  }
+  require(total <= g.duration, "gripper.duration_s",
+          "the phases approach_s .. open_s take " + numberText(total) + " s, longer than " + numberText(g.duration) + " s");
+  for (std::size_t k = 0; k < g.walls.size(); ++k) {
+    const std::string path = element("gripper.walls_m", k);
+    requireFinite(g.walls[k].lower, path);
+    requireFinite(g.walls[k].upper, path);
+    require(g.walls[k].upper.x() > g.walls[k].lower.x() && g.walls[k].upper.y() > g.walls[k].lower.y(), path,
+            "the second corner must be above and right of the first");
+  }
+  requirePositive(g.penetrationTolerance, "gripper.penetration_tolerance_m");
+  require(g.shapeKp >= 0.0, "gripper.shape_kp_N_per_m", "must be >= 0, got " + numberText(g.shapeKp));
+  require(g.shapeKd >= 0.0, "gripper.shape_kd_Ns_per_m", "must be >= 0, got " + numberText(g.shapeKd));
+  requirePositive(g.stickStiffness, "gripper.stick_stiffness_N_per_m");
+  require(g.macroStep >= 1e-5 && g.macroStep <= 0.01, "gripper.macro_step_s",
+          "must be in [1e-5, 0.01] s, got " + numberText(g.macroStep));
 }
 
 // A ScenarioError's message without its "field: " prefix.
@@ -957,6 +1014,23 @@ Json scenarioDocument(const Scenario& s, const std::string& meshFile) {
   gripper["pick_position_m"] = vec2ToJson(g.pickPosition);
   gripper["place_position_m"] = vec2ToJson(g.placePosition);
   gripper["duration_s"] = g.duration;
+  gripper["open_radius_m"] = g.openRadius;
+  gripper["waypoints_m"] = vec2ListToJson(g.waypoints);
+  gripper["approach_s"] = g.approachTime;
+  gripper["close_s"] = g.closeTime;
+  gripper["squeeze_s"] = g.squeezeTime;
+  gripper["lift_s"] = g.liftTime;
+  gripper["carry_s"] = g.carryTime;
+  gripper["lower_s"] = g.lowerTime;
+  gripper["open_s"] = g.openTime;
+  Json walls = Json::array();
+  for (const TrayWall& w : g.walls) walls.push_back(vec2ListToJson({w.lower, w.upper}));
+  gripper["walls_m"] = walls;
+  gripper["penetration_tolerance_m"] = g.penetrationTolerance;
+  gripper["shape_kp_N_per_m"] = g.shapeKp;
+  gripper["shape_kd_Ns_per_m"] = g.shapeKd;
+  gripper["stick_stiffness_N_per_m"] = g.stickStiffness;
+  gripper["macro_step_s"] = g.macroStep;
   doc["gripper"] = gripper;
   return doc;
 }

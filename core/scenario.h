@@ -70,7 +70,24 @@ struct IntegratorSpec {
   double maxStep = 0.5;           // s, largest step the integrator may take
 };
 
+/// One tray wall: an axis-aligned rectangle, m (a static Box2D polygon).
+struct TrayWall {
+  Vec2 lower = Vec2::Zero();  // m, corner with the smallest x and y
+  Vec2 upper = Vec2::Zero();  // m, corner with the largest x and y
+  bool operator==(const TrayWall&) const = default;
+};
+
+/// The paper's tray: four 10 mm walls, inner half-width 75 mm, around the default place pose (0.3, 0) m.
+inline std::vector<TrayWall> defaultTrayWalls() {
+  return {{Vec2(0.215, -0.085), Vec2(0.225, 0.085)}, {Vec2(0.375, -0.085), Vec2(0.385, 0.085)},
+          {Vec2(0.225, -0.085), Vec2(0.375, -0.075)}, {Vec2(0.225, 0.075), Vec2(0.375, 0.085)}};
+}
+
 /// Three-finger gripper pick-and-place (paper Set 2); filled only for ScenarioType::PickAndPlace.
+/// Phases in this order, each lasting its time: approach (the open hand descends over the object), close
+/// (fingers move in until they touch), squeeze (grip force ramps to grip_force_N), lift (the weight passes
+/// from the table to the fingertips), carry (the hand follows pick -> waypoints -> place, lifted above the
+/// tray walls), lower (the weight goes back to the table), open (grip released, fingers open); then rest.
 struct GripperSpec {
   double frictionCoefficient = 1.6;  // mu between fingertip and dough
   double gripForce = 1.78;           // N per finger, f_n = M g / (3 mu)
@@ -80,6 +97,16 @@ struct GripperSpec {
   Vec2 pickPosition = Vec2(0.0, 0.0);     // m
   Vec2 placePosition = Vec2(0.3, 0.0);    // m
   double duration = 10.0;            // s
+  double openRadius = 0.06;          // m, fingertip centre to hand centre when open
+  std::vector<Vec2> waypoints;       // m, hand path between pick and place (straight line when empty)
+  double approachTime = 0.5, closeTime = 1.0, squeezeTime = 1.0, liftTime = 1.0;  // s
+  double carryTime = 4.0, lowerTime = 1.0, openTime = 1.0;                          // s
+  std::vector<TrayWall> walls = defaultTrayWalls();
+  double penetrationTolerance = 1e-4;  // m, largest overlap allowed between finger and dough or wall
+  double shapeKp = 2000.0;           // N/m, shape servo gain on the contact point error (shape control on)
+  double shapeKd = 200.0;            // N s/m, shape servo damping
+  double stickStiffness = 2000.0;    // N/m, tangential stiffness of a sticking fingertip
+  double macroStep = 1e-3;           // s, co-simulation step between contact geometry and the dough
 };
 
 struct Scenario {

@@ -1,0 +1,151 @@
+// Files from the window: a malformed scenario shows the ScenarioError (naming the field) and keeps
+// the current scenario; open, save (atomic) and reopen round-trip; recent files; the Examples menu
+// lists every bundled scenario.
+#include "core/scenario.h"
+#include "ui/main_window.h"
+#include "ui/recent_files.h"
+#include "ui/scenario_document.h"
+#include "ui/scenario_locator.h"
+#include "ui/shape_presets.h"
+
+#include <QAction>
+#include <QDir>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace rheo;
+using namespace rheo::ui;
+
+namespace {
+QString sourceScenario(const QString& name) {
+  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR)).absoluteFilePath(QStringLiteral("resources/scenarios/") + name);
+}
+void write(const QString& path, const QByteArray& text) {
+  QFile f(path);
+  QVERIFY(f.open(QIODevice::WriteOnly));
+  f.write(text);
+}
+}  // namespace
+
+class FilesTest : public QObject {
+  Q_OBJECT
+
+private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("RheoShapeTest"));
+    QCoreApplication::setApplicationName(QStringLiteral("tst_files"));
+    clearRecentFiles();
+    qputenv("RHEOSHAPE_SCENARIO_DIR", QFile::encodeName(sourceScenario(QString())));
+  }
+
+  void malformedScenarioShowsTheFieldAndKeepsTheCurrentOne() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    // An unsaved edit, so "keeps the current one" means keeping unsaved work too.
+    Scenario edited = doc->scenario();
+    edited.actuators.count = 24;
+    doc->edit(edited, QStringLiteral("24 actuators"));
+    const std::string before = scenarioToJson(doc->scenario());
+    const int steps = doc->undoStack()->count();
+
+    QTemporaryDir dir;
+    const QString bad = dir.filePath(QStringLiteral("bad.json"));
+    QByteArray text;
+    {
+      QFile f(sourceScenario(QStringLiteral("default.json")));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      text = f.readAll();
+    }
+    text.replace("\"c2_Ns_per_m\": 4904", "\"c2_Ns_per_m\": \"lots\"");
+    write(bad, text);
+
+    QVERIFY(!w.openFile(bad));
+    QMessageBox* box = w.errorBox();
+    QVERIFY(box);
+    QTRY_VERIFY(box->isVisible());
+    QVERIFY2(box->text().contains(QStringLiteral("material.plant.c2_Ns_per_m")), qPrintable(box->text()));
+    QVERIFY(box->text().contains(bad));
+    QCOMPARE(scenarioToJson(doc->scenario()), before);
+    QCOMPARE(doc->scenario().actuators.count, 24);
+    QCOMPARE(doc->undoStack()->count(), steps);
+    QVERIFY(doc->isDirty());
+    QVERIFY(doc->fileName().isEmpty());
+    QVERIFY(recentFiles().isEmpty());  // a file that failed is not "recent"
+    box->close();
+
+    // Broken JSON syntax and a missing file are refused the same way.
+    write(bad, "{\"format\": \"rheoshape-scenario\", \"version\": 1, ");
+    QVERIFY(!w.openFile(bad));
+    QVERIFY(!w.lastError().isEmpty());
+    QVERIFY(!w.openFile(dir.filePath(QStringLiteral("missing.json"))));
+    QCOMPARE(scenarioToJson(doc->scenario()), before);
+  }
+
+  void openSaveReopenRoundTrips() {
+    MainWindow w;
+    ScenarioDocument* doc = w.document();
+    QVERIFY(w.openFile(sourceScenario(QStringLiteral("paper-set1-square-n18.json"))));
+    QCOMPARE(doc->scenario().actuators.count, 18);
+    QVERIFY(!doc->isDirty());
+    QVERIFY(w.windowTitle().contains(QStringLiteral("paper-set1-square-n18.json")));
+    QCOMPARE(recentFiles().value(0), sourceScenario(QStringLiteral("paper-set1-square-n18.json")));
+
+    Scenario edited = doc->scenario();
+    edited.controller.kp = 321.0;
+    doc->edit(edited, QStringLiteral("kp"));
+    QVERIFY(doc->isDirty());
+    QVERIFY(w.isWindowModified());
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("mine.json"));
+    QVERIFY(w.saveTo(path));
+    QVERIFY(!doc->isDirty());
+    QCOMPARE(doc->fileName(), QFileInfo(path).absoluteFilePath());
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{QStringLiteral("mine.json")});  // no temp left
+
+    MainWindow other;
+    QVERIFY(other.openFile(path));
+    QCOMPARE(scenarioToJson(other.document()->scenario()), scenarioToJson(doc->scenario()));
+    QCOMPARE(other.document()->scenario().controller.kp, 321.0);
+    QCOMPARE(recentFiles().value(0), QFileInfo(path).absoluteFilePath());
+  }
+
+  void examplesMenuListsEveryBundledScenario() {
+    MainWindow w;
+    const QStringList files = exampleScenarioFiles();
+    QDir source(sourceScenario(QString()));
+    QCOMPARE(files.size(), qsizetype(source.entryList({QStringLiteral("*.json")}, QDir::Files).size()));
+    QVERIFY(files.size() >= 13);
+    QMenu* examples = w.findChild<QMenu*>(QStringLiteral("examplesMenu"));
+    QVERIFY(examples);
+    emit examples->aboutToShow();
+    QCOMPARE(examples->actions().size(), files.size());
+    for (QAction* a : examples->actions()) QVERIFY2(!a->text().contains(QStringLiteral("invalid")), qPrintable(a->text()));
+    // Opening an example makes an untitled copy: saving must not write into the bundled folder.
+    QAction* square36 = nullptr;
+    for (QAction* a : examples->actions())
+      if (a->text().contains(QStringLiteral("paper-set1-square-n36.json"))) square36 = a;
+    QVERIFY(square36);
+    square36->trigger();
+    QCOMPARE(w.document()->scenario().actuators.count, 36);
+    QCOMPARE(presetName(presetOf(w.document()->scenario().target)), QStringLiteral("Square"));
+    QVERIFY(w.document()->fileName().isEmpty());
+    QVERIFY(w.windowTitle().contains(QStringLiteral("example")));
+  }
+
+  void defaultScenarioIsTheBundledOne() {
+    MainWindow w;
+    w.openDefaultScenario();
+    const Scenario expected = loadScenario(QFile::encodeName(sourceScenario(QStringLiteral("default.json"))).toStdString());
+    QCOMPARE(scenarioToJson(w.document()->scenario()), scenarioToJson(expected));
+    QCOMPARE(defaultScenarioFile(), sourceScenario(QStringLiteral("default.json")));
+  }
+};
+
+QTEST_MAIN(FilesTest)
+#include "tst_files.moc"
