@@ -53,6 +53,9 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   } catch (const rheo::ScenarioError& e) {
     std::cerr << path << ": " << e.what() << "\n";
     return kBadInput;
+  } catch (const std::exception& e) {  // the engine could not be set up for a reason not in the file
+    std::cerr << path << ": cannot set up the run: " << e.what() << "\n";
+    return kRunFailed;
   }
   const auto start = std::chrono::steady_clock::now();
   const rheo::RunStatus status = sim->run();
@@ -127,6 +130,9 @@ int main(int argc, char** argv) {
     } catch (const rheo::ScenarioError& e) {
       std::cerr << file << ": " << e.what() << "\n";
       return kBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << file << ": cannot set up the run: " << e.what() << "\n";
+      return kRunFailed;
     }
   }
   if (command == "run") {

@@ -34,8 +34,9 @@ bool readManifold(const b2Manifold& manifold, double r, double margin, ContactGe
 
 }  // namespace
 
-ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r, double margin) {
-  ContactGeometry best;
+std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c, double r,
+                                                    double margin) {
+  std::vector<ContactGeometry> found;
   const int n = static_cast<int>(boundary.size());
   const b2CircleShape circle = fingerShape(r, margin);
   b2Transform identity;
@@ -49,14 +50,20 @@ ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const V
     b2CollideEdgeAndCircle(&manifold, &edge, identity, &circle, identity);
     ContactGeometry g;
     if (!readManifold(manifold, r, margin, g)) continue;
-    if (best.found && g.separation >= best.separation) continue;
     // The closest point on the edge, in double precision, for the load split between its two nodes.
     const Vec2 ab = b - a;
     g.lambda = std::clamp(-a.dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
     g.point = c + a + g.lambda * ab;
     g.edge = k;
-    best = g;
+    found.push_back(g);
   }
+  return found;
+}
+
+ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r, double margin) {
+  ContactGeometry best;
+  for (const ContactGeometry& g : fingerBoundaryContacts(boundary, c, r, margin))
+    if (!best.found || g.separation < best.separation) best = g;
   return best;
 }
 

@@ -29,6 +29,10 @@ struct ContactGeometry {
 /// farther than margin (m) from touching.
 ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r, double margin);
 
+/// Every edge of the polygon within margin of the finger (a finger pressed into a dent touches several).
+std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c, double r,
+                                                    double margin);
+
 /// The finger against an axis-aligned wall (a b2PolygonShape box).
 ContactGeometry fingerWallContact(const TrayWall& wall, const Vec2& c, double r, double margin);
 

@@ -95,6 +95,21 @@ std::string shapesCsv(const Simulation& sim) {
   return out.take();
 }
 
+namespace {
+// Pick and place: one row per sample and finger (issue 4).
+std::string graspCsv(const Simulation& sim) {
+  const auto& samples = sim.recording().samples;
+  CsvText out("t_s,finger,normal_N,tangential_N,slip", samples.size() * 3);
+  for (const Sample& s : samples)
+    for (std::size_t f = 0; f < s.fingers.size(); ++f) {
+      const FingerSample& g = s.fingers[f];
+      out.num(s.t).comma().integer(static_cast<long>(f)).comma().num(g.normal).comma().num(g.tangential).comma();
+      out.text(g.slip ? "1" : "0").endRow();
+    }
+  return out.take();
+}
+}  // namespace
+
 std::string summaryJson(const Simulation& sim, const RunInfo& info) {
   nlohmann::ordered_json j;
   const auto& samples = sim.recording().samples;
@@ -130,6 +145,7 @@ void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::stri
   writeFileAtomically((d / "forces.csv").string(), forcesCsv(sim));
   writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
+  if (sim.scenario().type == ScenarioType::PickAndPlace) writeFileAtomically((d / "grasp.csv").string(), graspCsv(sim));
 }
 
 }  // namespace rheo

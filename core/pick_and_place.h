@@ -18,8 +18,8 @@
 //   point it grabbed and the fingertip. Coulomb at mu: stick while |F_t|^2 + W^2 <= (mu N)^2 (W the
 //   weight share of the finger), else slip with kinetic friction: the in-plane part of mu N left after the
 //   weight, sqrt((mu N)^2 - W^2), opposing the sliding; the anchor is re-taken where the fingertip is.
-//   When mu N < W the object slides out of the grip (falls): recorded as slip from then on; the in-plane
-//   simulation goes on without tangential friction.
+//   When mu N < W the object slides out of the grip (falls): the run stops there with status Error and a
+//   message naming the time and the finger (the record kept, its last sample showing the slip).
 // - The dough: CoupledDynamics with no arms (the mesh's three-element network alone), integrated by the
 //   implicit StiffIntegrator with the finger forces as constant external loads over each macro step
 //   (a co-simulation with a fixed step, macro_step_s = 1 ms by default).
@@ -27,6 +27,12 @@
 //   original positions carried with the hand (a PD, shape_kp / shape_kd, added to the grip force in any
 //   in-plane direction), limited by the friction cone: the pad load N may not fall below what keeps
 //   mu N >= sqrt(W^2 + |F_t|^2) and may not pull (N >= 0), and F_t is clipped to the cone.
+//   What the servo cannot do: a fingertip only pushes, and from lift to lower the pad must press with at
+//   least M g / (3 mu) for the friction to carry the weight. Under that sustained squeeze the
+//   three-element material flows (rate T / c2 per element) whatever the contact points are servoed to, so
+//   the servo only relieves the squeeze where the weight allows (before the lift and after the lower) and
+//   the error at 10 s is about 0.8 of the uncontrolled one, not the paper's "stays small" (Fig. 19b,
+//   obtained there with contacts that can push and pull: Section 3 assumes firmly attached end effectors).
 // - Shape error (Sample::rmsError): RMS over ALL boundary nodes of the distance to the original boundary
 //   polygon carried with the object's pose (centroid and best-fit rotation of rest to current nodes).
 #include "core/simulation.h"
@@ -39,6 +45,7 @@ namespace rheo {
 /// What a pick-and-place run measured besides the recording.
 struct GraspStatistics {
   double maxFingerDoughPenetration = 0.0;  // m, largest overlap of a fingertip into the dough
+  double maxFingerDoughPenetrationTime = 0.0;  // s, when it happened
   double maxFingerWallPenetration = 0.0;   // m, fingertip into a tray wall (while the walls count)
   double maxFingerFingerPenetration = 0.0; // m
   double maxDoughWallPenetration = 0.0;    // m, a boundary node inside a tray wall (while the walls count)
@@ -46,7 +53,7 @@ struct GraspStatistics {
   bool slipped = false;
   double firstSlipTime = -1.0;             // s, first macro step in which a finger slipped
   int firstSlipFinger = -1;                // the finger (0, 1, 2) that slipped first
-  long wallStops = 0;                      // macro steps x fingers in which a wall stopped a finger's motion
+  long wallStops = 0;                      // macro steps x fingers in which a wall or another finger stopped a finger
   Vec2 fingerImpulse = Vec2::Zero();       // N s, time integral of the sum of the forces on the fingers
 };
 
@@ -102,6 +109,7 @@ private:
   Recording recording_;
   GraspStatistics stats_;
   bool stopAtSlip_ = false;
+  int droppedFinger_ = -1;  // the finger whose friction cone first could not carry its weight share
   std::atomic<bool> stopRequested_{false};
 
   bool macroStep(double h);

@@ -250,7 +250,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   StiffIntegrator::Options options;
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
-  options.setupEveryStep = std::getenv("RHEO_SETUP1") != nullptr;
+  // The reduced Newton solve (2N unknowns) unless RHEOSHAPE_FULL_NEWTON is set (KLU on all 4N + NE).
+  if (std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) options.secondOrderSize = 2 * mesh_.nodeCount();
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
   options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount()).setConstant(is.absTolPosition / 1.0);
   const CoupledDynamics* dyn = dynamics.get();

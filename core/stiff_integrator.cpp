@@ -1,5 +1,7 @@
 #include "core/stiff_integrator.h"
 
+#include "core/reduced_newton_solver.h"
+
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
@@ -25,6 +27,30 @@ struct StiffIntegrator::Impl {
   Jacobian jacobian;
   Sparse J;
   std::string lastMessage;
+  std::unique_ptr<ReducedNewtonSolver> reduced;  // when the system has the mechanical structure
+
+  // A direct linear solver for CVODE that factors the reduced system (core/reduced_newton_solver.h)
+  // of the Newton matrix CVODE forms from our Jacobian.
+  static SUNLinearSolver_Type reducedType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID reducedId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int reducedSetup(SUNLinearSolver S, SUNMatrix A) {
+    auto* self = static_cast<Impl*>(S->content);
+    const auto n = SUNSparseMatrix_Columns(A);
+    const Eigen::Map<const Sparse> map(n, n, SUNSparseMatrix_NNZ(A), SUNSparseMatrix_IndexPointers(A),
+                                       SUNSparseMatrix_IndexValues(A), SUNSparseMatrix_Data(A));
+    return self->reduced->setup(map) ? 0 : 1;  // not factorable: CVODE retries with a smaller step
+  }
+  static int reducedSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    auto* self = static_cast<Impl*>(S->content);
+    N_VScale(1.0, b, x);
+    self->reduced->solve(N_VGetArrayPointer(x));
+    return 0;
+  }
+  static int reducedFree(SUNLinearSolver S) {
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return 0;
+  }
 
   static int f(realtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -84,7 +110,18 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   if (im.jacobian(t0, y0.data(), im.J) != 0) throw std::runtime_error("the initial state is not admissible");
   im.J.makeCompressed();
   im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
-  im.LS = SUNLinSol_KLU(im.y, im.A, im.ctx);
+  if (options.secondOrderSize > 0) {
+    im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize);
+    im.LS = SUNLinSolNewEmpty(im.ctx);
+    im.LS->content = &im;
+    im.LS->ops->gettype = &Impl::reducedType;
+    im.LS->ops->getid = &Impl::reducedId;
+    im.LS->ops->setup = &Impl::reducedSetup;
+    im.LS->ops->solve = &Impl::reducedSolve;
+    im.LS->ops->free = &Impl::reducedFree;
+  } else {
+    im.LS = SUNLinSol_KLU(im.y, im.A, im.ctx);
+  }
   im.mem = CVodeCreate(CV_BDF, im.ctx);
   if (!im.y || !im.absTol || !im.A || !im.LS || !im.mem) throw std::runtime_error("CVODE: out of memory");
   CVodeSetErrHandlerFn(im.mem, &Impl::onError, &im);

@@ -28,6 +28,10 @@ public:
     long maxSteps = 200000; // per advance call
     int maxOrder = 5;       // BDF order limit (1..5)
     bool setupEveryStep = false;  // fresh Jacobian and factorisation every step
+    /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending
+    /// on internal states only through itself; the Newton systems are then reduced to n unknowns
+    /// (core/reduced_newton_solver.h). 0: KLU on the whole system.
+    int secondOrderSize = 0;
   };
 
   StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options);

@@ -46,6 +46,41 @@ endforeach()
 add_custom_target(rheoshape_man_pages ALL DEPENDS ${rheoshape_man_pages})
 install(FILES ${rheoshape_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
+# --- Debian documentation: changelog, and the copyright file if the project has a licence -------------
+# The changelog wants an RFC 2822 date ("Sun, 13 Dec 2026 00:00:00 +0000"); the weekday by Sakamoto's rule.
+if(NOT RHEOSHAPE_RELEASE_DATE MATCHES "^([0-9][0-9][0-9][0-9])-0?([1-9][0-9]?)-0?([1-9][0-9]?)$")
+  message(FATAL_ERROR "RHEOSHAPE_RELEASE_DATE must be YYYY-MM-DD, not '${RHEOSHAPE_RELEASE_DATE}'")
+endif()
+set(rheo_y ${CMAKE_MATCH_1})
+set(rheo_m ${CMAKE_MATCH_2})
+set(rheo_d ${CMAKE_MATCH_3})
+set(rheo_month_offsets 0 3 2 5 0 3 5 1 4 6 2 4)
+set(rheo_month_names Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+set(rheo_day_names Sun Mon Tue Wed Thu Fri Sat)
+math(EXPR rheo_mi "${rheo_m} - 1")
+list(GET rheo_month_offsets ${rheo_mi} rheo_t)
+list(GET rheo_month_names ${rheo_mi} rheo_month)
+set(rheo_yy ${rheo_y})
+if(rheo_m LESS 3)
+  math(EXPR rheo_yy "${rheo_y} - 1")
+endif()
+math(EXPR rheo_dow "(${rheo_yy} + ${rheo_yy} / 4 - ${rheo_yy} / 100 + ${rheo_yy} / 400 + ${rheo_t} + ${rheo_d}) % 7")
+list(GET rheo_day_names ${rheo_dow} rheo_day)
+set(RHEOSHAPE_CHANGELOG_DATE "${rheo_day}, ${rheo_d} ${rheo_month} ${rheo_y} 00:00:00 +0000")
+configure_file(changelog.in ${CMAKE_CURRENT_BINARY_DIR}/changelog @ONLY)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/changelog.gz
+                   COMMAND ${RHEOSHAPE_GZIP} -9 -n -k -f changelog
+                   DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/changelog
+                   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} VERBATIM)
+add_custom_target(rheoshape_changelog ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/changelog.gz)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rheoshape)
+# The licence is the project's decision, not the packaging's: the copyright file is the LICENSE file.
+if(EXISTS ${CMAKE_SOURCE_DIR}/LICENSE)
+  install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rheoshape RENAME copyright)
+else()
+  message(STATUS "No LICENSE file: the package will have no copyright file (Debian policy 12.5 wants one)")
+endif()
+
 # --- CPack: the Debian package -------------------------------------------------------------------------
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rheoshape)
@@ -53,12 +88,15 @@ set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_VENDOR "RheoShape")
 set(CPACK_PACKAGE_CONTACT "${RHEOSHAPE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "shape control of dough-like objects by several robot arms")
+# Lines of at most 80 columns: dpkg and apt show them as written.
 set(CPACK_PACKAGE_DESCRIPTION
-    "RheoShape simulates a rheological (dough-like) object, a mesh of mass points joined by three-element
-rheological elements, shaped by several planar two-link manipulators under computed-torque or robust
-control, and reproduces the simulations of the shape-control paper it is built on. The package has the
-desktop application (rheoshape), the headless runner (rheoshape-cli) that writes CSV and JSON results,
-and the paper's example scenarios.")
+    "RheoShape simulates a rheological (dough-like) object, a mesh of mass points
+joined by three-element rheological elements, shaped by several planar
+two-link manipulators under computed-torque or robust control. It reproduces
+the simulations of the shape-control paper it is built on.
+The package has the desktop application (rheoshape), the headless runner
+(rheoshape-cli) that writes CSV and JSON results, and the paper's example
+scenarios.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # rheoshape_<version>_<arch>.deb

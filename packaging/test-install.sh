@@ -107,6 +107,7 @@ expected_files=(
   /usr/share/man/man1/rheoshape.1.gz
   /usr/share/man/man1/rheoshape-cli.1.gz
   /usr/share/rheoshape/scenarios/default.json
+  /usr/share/doc/rheoshape/changelog.gz
 )
 for f in "${expected_files[@]}"; do
   check "package contains $f" grep -qxF "$f" "$work/files.txt"
@@ -149,6 +150,15 @@ for page in rheoshape rheoshape-cli; do
     skip "groff not installed: man page $page.1 not formatted"
   fi
 done
+
+if command -v lintian >/dev/null; then
+  # Errors only: its warnings and notes (hardening flags, for one) are the build's business.
+  lintian_errors=$(lintian "$deb" 2>/dev/null | grep '^E: ')
+  [ -n "$lintian_errors" ] && echo "$lintian_errors"
+  check "lintian finds no errors in the package" test -z "$lintian_errors"
+else
+  skip "lintian not installed: Debian policy not checked"
+fi
 
 # --- 4. Install ---------------------------------------------------------------------------------------
 if [ "$mode" = dpkg ]; then

@@ -8,9 +8,11 @@ QString usageText() {
   return QStringLiteral(
       "Usage: rheoshape [FILE]\n"
       "       rheoshape --scenario FILE [--run-to SECONDS] [--export DIR]\n"
+      "       rheoshape [--run-to SECONDS] [--export DIR] FILE1 FILE2 ...\n"
       "       rheoshape --version | --help\n"
       "\n"
-      "  FILE, --scenario FILE  the scenario to open (default: the bundled default scenario)\n"
+      "  FILE, --scenario FILE  the scenario to open (default: the bundled default scenario); several files\n"
+      "                         are run one after the other, earlier runs staying in the plots\n"
       "  --run-to SECONDS       run the scenario to this simulated time (default with --export: its end time)\n"
       "  --export DIR           headless: after the run write window.png, scene.png/.svg, rms.png/.svg/.pdf,\n"
       "                         forces.png/.svg/.pdf, area.png/.svg/.pdf and the CSV files into DIR, then exit\n"
@@ -48,7 +50,8 @@ CommandLine parseCommandLine(const QStringList& args) {
     } else if (arg == QStringLiteral("--help") || arg == QStringLiteral("-h")) {
       cl.help = true;
     } else if (arg == QStringLiteral("--scenario")) {
-      takeValue(&cl.scenario);
+      QString file;
+      if (takeValue(&file)) cl.scenarios << file;
     } else if (arg == QStringLiteral("--export")) {
       takeValue(&cl.exportDir);
     } else if (arg == QStringLiteral("--run-to")) {
@@ -68,13 +71,11 @@ CommandLine parseCommandLine(const QStringList& args) {
       } else {
         fail(QStringLiteral("unknown option %1").arg(arg));
       }
-    } else if (cl.scenario.isEmpty()) {
-      cl.scenario = arg;
     } else {
-      fail(QStringLiteral("more than one scenario file: %1 and %2").arg(cl.scenario, arg));
+      cl.scenarios << arg;
     }
   }
-  if (cl.exportMode() && cl.scenario.isEmpty()) fail(QStringLiteral("--export needs --scenario FILE"));
+  if (cl.exportMode() && cl.scenarios.isEmpty()) fail(QStringLiteral("--export needs --scenario FILE"));
   return cl;
 }
 

@@ -10,6 +10,8 @@
 #include <QEventLoop>
 #include <QTimer>
 #include <cstdio>
+#include <memory>
+#include <optional>
 
 namespace rheo::ui {
 
@@ -27,51 +29,77 @@ bool waitForLoad(SimulationController& controller) {
 }
 }  // namespace
 
+namespace {
+// Runs one opened scenario to `until` (its end time when unset); true unless it failed to start.
+bool runOpened(MainWindow& window, std::optional<double> until, const QString& file) {
+  SimulationController& controller = *window.controller();
+  if (!waitForLoad(controller)) {
+    printError(QStringLiteral("%1: the run cannot start: %2").arg(file, controller.message()));
+    return false;
+  }
+  QEventLoop loop;
+  QObject::connect(&controller, &SimulationController::targetReached, &loop, &QEventLoop::quit);
+  QObject::connect(&controller, &SimulationController::stateChanged, &loop, [&loop](SimulationController::State s) {
+    if (s == SimulationController::State::Failed || s == SimulationController::State::Finished) loop.quit();
+  });
+  controller.runTo(until.value_or(controller.endTime()));
+  if (controller.state() == SimulationController::State::Running) loop.exec();
+  if (controller.state() == SimulationController::State::Failed)
+    printError(QStringLiteral("%1: the run stopped at t = %2 s: %3").arg(file).arg(controller.time()).arg(controller.message()));
+  return true;
+}
+}  // namespace
+
 int runHeadlessExport(const CommandLine& commandLine) {
   MainWindow window;
   window.setInteractive(false);
-  if (!window.openFile(commandLine.scenario, false)) return 2;  // the error is on stderr already
+  // Every file must parse before anything runs: bad input is reported before the work starts.
+  for (const QString& file : commandLine.scenarios)
+    if (!window.openFile(file, false)) return 2;  // the error is on stderr already
   window.resize(1600, 1000);
   window.show();
   QApplication::processEvents();
+  window.controller()->setSpeed(0.0);  // as fast as possible
 
-  SimulationController& controller = *window.controller();
-  if (!waitForLoad(controller)) {
-    printError(QStringLiteral("the run cannot start: %1").arg(controller.message()));
-    return 2;
-  }
-  const double until = commandLine.runTo.value_or(controller.endTime());
-  controller.setSpeed(0.0);  // as fast as possible
-  {
-    QEventLoop loop;
-    QObject::connect(&controller, &SimulationController::targetReached, &loop, &QEventLoop::quit);
-    QObject::connect(&controller, &SimulationController::stateChanged, &loop, [&loop](SimulationController::State s) {
-      if (s == SimulationController::State::Failed || s == SimulationController::State::Finished) loop.quit();
-    });
-    controller.runTo(until);
-    if (controller.state() == SimulationController::State::Running) loop.exec();
+  bool failed = false;
+  for (qsizetype i = 0; i < commandLine.scenarios.size(); ++i) {
+    const QString& file = commandLine.scenarios[i];
+    if (commandLine.scenarios.size() > 1 && !window.openFile(file, false)) return 2;
+    if (!runOpened(window, commandLine.runTo, file)) return 2;
+    failed = failed || window.controller()->state() == SimulationController::State::Failed;
   }
   // Let the last progress reach the plots and the scene, and the layout settle.
   for (int i = 0; i < 3; ++i) QApplication::processEvents();
   const QStringList errors = window.exportAll(commandLine.exportDir);
   for (const QString& e : errors) printError(e);
-  if (controller.state() == SimulationController::State::Failed) {
-    printError(QStringLiteral("the run stopped at t = %1 s: %2").arg(controller.time()).arg(controller.message()));
-    return 1;
-  }
-  std::fprintf(stdout, "rheoshape: ran %s to t = %g s, wrote %s\n", commandLine.scenario.toLocal8Bit().constData(),
-               controller.time(), QDir::toNativeSeparators(commandLine.exportDir).toLocal8Bit().constData());
-  return errors.isEmpty() ? 0 : 1;
+  std::fprintf(stdout, "rheoshape: ran %s to t = %g s, wrote %s\n",
+               commandLine.scenarios.join(QStringLiteral(", ")).toLocal8Bit().constData(), window.controller()->time(),
+               QDir::toNativeSeparators(commandLine.exportDir).toLocal8Bit().constData());
+  return errors.isEmpty() && !failed ? 0 : 1;
 }
 
 void applyInteractiveCommandLine(MainWindow& window, const CommandLine& commandLine) {
-  if (commandLine.scenario.isEmpty() || !window.openFile(commandLine.scenario, false)) window.openDefaultScenario();
-  if (commandLine.runTo) {
-    const double until = *commandLine.runTo;
-    SimulationController* controller = window.controller();
-    // After the load the window queued for the opened scenario has been answered.
-    QTimer::singleShot(0, controller, [controller, until] { controller->runTo(until); });
+  const QStringList files = commandLine.scenarios;
+  if (files.isEmpty() || !window.openFile(files.first(), false)) {
+    window.openDefaultScenario();
+    if (!files.isEmpty()) return;
   }
+  if (!commandLine.runTo && files.size() < 2) return;
+  // Run each file in turn; the next one opens when the previous one has reached its time.
+  SimulationController* controller = window.controller();
+  auto next = std::make_shared<qsizetype>(1);
+  const std::optional<double> until = commandLine.runTo;
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = QObject::connect(controller, &SimulationController::targetReached, &window,
+                                 [&window, controller, files, next, until, connection](double) {
+                                   if (*next >= files.size()) {
+                                     QObject::disconnect(*connection);
+                                     return;
+                                   }
+                                   if (!window.openFile(files[(*next)++], false)) return;
+                                   controller->runTo(until.value_or(controller->endTime()));
+                                 });
+  QTimer::singleShot(0, controller, [controller, until] { controller->runTo(until.value_or(controller->endTime())); });
 }
 
 }  // namespace rheo::ui

@@ -85,7 +85,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* plotDock = new QDockWidget(tr("Plots"), this);
   plotDock->setObjectName(QStringLiteral("plotsDock"));
   plotDock->setWidget(plots_);
-  plotDock->setMinimumWidth(420);
+  plotDock->setMinimumWidth(520);
   addDockWidget(Qt::RightDockWidgetArea, plotDock);
 
   // The editing history.
@@ -97,7 +97,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   runControls_ = new RunControls(controller_);
   previewStatus_ = new QLabel;
-  statusBar()->addPermanentWidget(previewStatus_, 1);
+  statusBar()->addPermanentWidget(previewStatus_);
 
   buildActions();
   buildMenus();
@@ -254,8 +254,9 @@ void MainWindow::wire() {
   });
   connect(controller_, &SimulationController::loaded, this, &MainWindow::onRunLoaded);
   connect(controller_, &SimulationController::loadFailed, this, [this](const QString& message) {
-    plots_->startRun({}, currentRunLabel_);
+    if (plots_->startRun({}, tr("#%1 %2").arg(runCounter_ + 1).arg(currentRunLabel_))) ++runCounter_;
     statusBar()->showMessage(tr("The run cannot start: %1").arg(message));
+    if (document_->preview().error.isEmpty()) scene_->setError(tr("The run cannot start: %1").arg(message));
     showState();
   });
   connect(controller_, &SimulationController::progressed, this, &MainWindow::onProgress);
@@ -280,6 +281,11 @@ void MainWindow::refreshEditors() {
   const Scenario& s = document_->scenario();
   const PlanPreview& preview = document_->preview();
   desiredEditor_->setShape(s.target, preview.initialArea);
+  // In pick and place the goal is the object's own shape at the place pose, not this target.
+  const bool shaping = s.type == ScenarioType::Shaping;
+  desiredEditor_->setEnabled(shaping);
+  tabs_->setTabToolTip(0, shaping ? tr("The shape the arms should give the object")
+                                  : tr("Pick and place keeps the object's initial shape; no target to edit"));
   initialEditor_->setShape(s.initialShape, preview.initialArea);
   actuators_->setScenario(s, preview);
   parameters_->setScenario(s);
@@ -297,7 +303,15 @@ void MainWindow::rebuildSceneContent() {
   content.tension = preview.rest.tension;
   content.armAngles = preview.rest.armAngles;
   content.initialOutline = outlineOf(s.initialShape, 360);
-  content.desiredOutline = outlineOf(s.target, 720);
+  // The engine's own desired curve when there is one (for pick and place it is the object's shape
+  // at the place pose, not the shaping target); else the target as edited.
+  if (preview.simulation && !preview.simulation->desiredPolygon().empty()) {
+    const auto& dense = preview.simulation->desiredPolygon();
+    const std::size_t stride = std::max<std::size_t>(1, dense.size() / 1024);
+    for (std::size_t k = 0; k < dense.size(); k += stride) content.desiredOutline.push_back(dense[k]);
+  } else {
+    content.desiredOutline = outlineOf(s.target, 720);
+  }
   const int tab = tabs_->currentIndex();
   if (tab == 0) content.controlPoints = posedControlPoints(s.target);
   if (tab == 1) content.controlPoints = posedControlPoints(s.initialShape);
@@ -305,6 +319,14 @@ void MainWindow::rebuildSceneContent() {
   content.pickedContacts = scene_->content().pickedContacts;
   content.caption = QStringLiteral("%1   t = 0 s").arg(QString::fromStdString(s.name));
   content.error = preview.error;
+  if (preview.simulation && preview.simulation->workCell()) {
+    content.hasWorkCell = true;
+    content.workCell = *preview.simulation->workCell();
+  }
+  for (const FingerSample& f : preview.rest.fingers) {
+    content.fingers.push_back(f.position);
+    content.fingerSlip.push_back(f.slip);
+  }
   scene_->setContent(std::move(content));
   // The live state, when the run of this scenario has already moved on.
   if (controller_->time() > 0.0 && !replay_->currentFrame()) showState();
@@ -312,14 +334,22 @@ void MainWindow::rebuildSceneContent() {
 
 QString MainWindow::runLabel() const {
   const Scenario& s = controller_->scenario();
+  if (s.type == ScenarioType::PickAndPlace)
+    return s.gripper.shapeControl ? tr("pick and place, shape control on") : tr("pick and place, shape control off");
   const int count = s.actuators.nodes.empty() ? s.actuators.count : static_cast<int>(s.actuators.nodes.size());
-  return tr("#%1 %2 act. %3").arg(runCounter_).arg(count).arg(presetName(presetOf(s.target)).toLower());
+  QString label = tr("%1 act. %2").arg(count).arg(presetName(presetOf(s.target)).toLower());
+  if (s.controller.robust.enabled) label += tr(" robust");
+  if (!(s.plant == s.model)) label += tr(" mismatch");
+  return label;
 }
 
 void MainWindow::onRunLoaded() {
-  ++runCounter_;
-  plots_->startRun(document_->preview().contacts, currentRunLabel_);
-  currentRunLabel_ = runLabel();
+  // The run that ends here stays in the plots, numbered in the order runs were kept.
+  const QString label = runLabel();
+  if (plots_->startRun(document_->preview().contacts, tr("#%1 %2").arg(runCounter_ + 1).arg(currentRunLabel_),
+                       tr("%1 (this run)").arg(label)))
+    ++runCounter_;
+  currentRunLabel_ = label;
   scene_->setPickedContacts(plots_->pickedColors());
 }
 
@@ -338,31 +368,53 @@ void MainWindow::onStateChanged() {
     statusBar()->showMessage(tr("Run stopped: %1").arg(controller_->message()));
 }
 
+namespace {
+SceneState stateOf(const Snapshot& snapshot, const QString& caption) {
+  SceneState state;
+  state.nodes = snapshot.nodes;
+  state.tension = snapshot.tension;
+  state.armAngles = snapshot.armAngles;
+  for (const FingerSample& f : snapshot.fingers) {
+    state.fingers.push_back(f.position);
+    state.fingerSlip.push_back(f.slip);
+  }
+  state.time = snapshot.t;
+  state.caption = caption;
+  return state;
+}
+}  // namespace
+
 void MainWindow::showState() {
   const Snapshot& snapshot = controller_->snapshot();
   const QString caption = QStringLiteral("%1   t = %2 s")
                               .arg(QString::fromStdString(controller_->scenario().name))
                               .arg(snapshot.t, 0, 'f', 2);
-  if (snapshot.nodes.empty()) {
-    const Snapshot& rest = document_->preview().rest;
-    scene_->setState(rest.nodes, rest.tension, rest.armAngles, 0.0, caption);
-    return;
-  }
-  scene_->setState(snapshot.nodes, snapshot.tension, snapshot.armAngles, snapshot.t, caption);
+  scene_->setState(stateOf(snapshot.nodes.empty() ? document_->preview().rest : snapshot, caption));
 }
 
 void MainWindow::showFrame(int index) {
   const auto& frames = controller_->recording().frames;
   if (index < 0 || index >= static_cast<int>(frames.size())) return;
   const Frame& frame = frames[static_cast<std::size_t>(index)];
-  std::vector<Vec2> nodes(frame.nodes.size() / 2);
-  for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i] = Vec2(frame.nodes[2 * i], frame.nodes[2 * i + 1]);
-  const std::vector<double> tension(frame.tension.begin(), frame.tension.end());
-  std::vector<Eigen::Vector2d> angles(frame.armAngles.size() / 2);
-  for (std::size_t i = 0; i < angles.size(); ++i)
-    angles[i] = Eigen::Vector2d(frame.armAngles[2 * i], frame.armAngles[2 * i + 1]);
-  scene_->setState(nodes, tension, angles, frame.t,
-                   tr("%1   replay t = %2 s").arg(QString::fromStdString(controller_->scenario().name)).arg(frame.t, 0, 'f', 2));
+  SceneState state;
+  state.nodes.resize(frame.nodes.size() / 2);
+  for (std::size_t i = 0; i < state.nodes.size(); ++i) state.nodes[i] = Vec2(frame.nodes[2 * i], frame.nodes[2 * i + 1]);
+  state.tension.assign(frame.tension.begin(), frame.tension.end());
+  state.armAngles.resize(frame.armAngles.size() / 2);
+  for (std::size_t i = 0; i < state.armAngles.size(); ++i)
+    state.armAngles[i] = Eigen::Vector2d(frame.armAngles[2 * i], frame.armAngles[2 * i + 1]);
+  for (std::size_t i = 0; i + 1 < frame.fingers.size(); i += 2) state.fingers.emplace_back(frame.fingers[i], frame.fingers[i + 1]);
+  // Slip is recorded per sample, not per frame: take it from the sample at the frame's time.
+  const auto& samples = controller_->recording().samples;
+  if (!samples.empty() && !state.fingers.empty()) {
+    const auto it = std::lower_bound(samples.begin(), samples.end(), frame.t - 1e-12,
+                                     [](const Sample& s, double t) { return s.t < t; });
+    if (it != samples.end())
+      for (const FingerSample& f : it->fingers) state.fingerSlip.push_back(f.slip);
+  }
+  state.time = frame.t;
+  state.caption = tr("%1   replay t = %2 s").arg(QString::fromStdString(controller_->scenario().name)).arg(frame.t, 0, 'f', 2);
+  scene_->setState(state);
   plots_->setCursorTime(frame.t);
 }
 

@@ -10,6 +10,7 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <cmath>
 
 namespace rheo::ui {
 
@@ -79,11 +80,14 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   layout->addLayout(bar);
   layout->addWidget(split, 1);
 
-  rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
-  area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
+  rmsName_ = tr("RMS error");
+  areaName_ = tr("|A \u2212 A_d|");
+  rms_->setTrace(QStringLiteral("rms"), rmsName_, kRmsColor, {});
+  area_->setTrace(QStringLiteral("area"), areaName_, kAreaColor, {});
 }
 
-void PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& previousLabel) {
+bool PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& previousLabel,
+                          const QString& currentLabel) {
   const bool hadData = rms_->traceData(QStringLiteral("rms")).size() > 1;
   for (TimeSeriesPlot* plot : {rms_, forces_, area_}) {
     if (hadData) plot->archiveTraces(previousLabel);
@@ -92,21 +96,30 @@ void PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& p
   contacts_ = contacts;
   shownSamples_ = 0;
   lastSamples_ = nullptr;
-  rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
-  area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
-  picked_ = contactsNearestAngles(contacts_, {0.0, 50.0, 90.0});
+  rmsName_ = currentLabel.isEmpty() ? tr("RMS error") : currentLabel;
+  areaName_ = currentLabel.isEmpty() ? tr("|A \u2212 A_d|") : currentLabel;
+  rms_->setTrace(QStringLiteral("rms"), rmsName_, kRmsColor, {});
+  area_->setTrace(QStringLiteral("area"), areaName_, kAreaColor, {});
+  // The paper's Figs. 12-13 show the contacts at 0, 50 and 90 degrees; a gripper's few fingers all.
+  if (contacts_.size() <= 3) {
+    picked_.clear();
+    for (std::size_t c = 0; c < contacts_.size(); ++c) picked_.push_back(static_cast<int>(c));
+  } else {
+    picked_ = contactsNearestAngles(contacts_, {0.0, 50.0, 90.0});
+  }
   static const std::vector<Sample> none;
   rebuildForces(none);
   for (TimeSeriesPlot* plot : {rms_, forces_, area_}) plot->autoscale();
   emit pickedContactsChanged();
+  return hadData;
 }
 
 void PlotsPanel::update(const std::vector<Sample>& samples) {
   lastSamples_ = &samples;
   if (samples.size() < shownSamples_) {  // a different recording: start over
     shownSamples_ = 0;
-    rms_->setTrace(QStringLiteral("rms"), tr("RMS error"), kRmsColor, {});
-    area_->setTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"), kAreaColor, {});
+    rms_->setTrace(QStringLiteral("rms"), rmsName_, kRmsColor, {});
+    area_->setTrace(QStringLiteral("area"), areaName_, kAreaColor, {});
     rebuildForces(samples);
   }
   if (samples.size() == shownSamples_) return;
@@ -121,7 +134,8 @@ QString PlotsPanel::contactName(int c) const {
   const QString component = component_ == ForceComponent::X   ? QStringLiteral("Fx")
                             : component_ == ForceComponent::Y ? QStringLiteral("Fy")
                                                               : QStringLiteral("|F|");
-  return tr("%1 at %2\u00b0").arg(component).arg(angle, 0, 'f', 0);
+  // 359.99999 degrees is the contact at 0 degrees: round first, then wrap.
+  return tr("%1 at %2\u00b0").arg(component).arg(std::fmod(std::round(angle), 360.0), 0, 'f', 0);
 }
 
 QColor PlotsPanel::pickColor(int order) const {

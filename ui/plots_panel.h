@@ -33,7 +33,9 @@ public:
 
   /// A new run begins: the previous run's traces (if any data) become the earlier run
   /// `previousLabel`; the picks go back to the contacts nearest 0, 50 and 90 degrees.
-  void startRun(const std::vector<Contact>& contacts, const QString& previousLabel);
+  /// currentLabel names the new run's RMS and area traces in the legends.
+  /// Returns whether the previous run was kept (it had data).
+  bool startRun(const std::vector<Contact>& contacts, const QString& previousLabel, const QString& currentLabel = {});
   /// Appends whatever samples arrived since the last call (samples is the full recording so far).
   void update(const std::vector<Sample>& samples);
 
@@ -60,6 +62,8 @@ private:
   TimeSeriesPlot* area_ = nullptr;
   QCheckBox* logBox_ = nullptr;
   QComboBox* componentBox_ = nullptr;
+  QString rmsName_;
+  QString areaName_;
   std::vector<Contact> contacts_;
   std::vector<int> picked_;
   ForceComponent component_ = ForceComponent::Magnitude;

@@ -27,9 +27,25 @@ struct SceneContent {
   bool editingDesired = true;               // whose handles they are (colour)
   std::map<int, QColor> pickedContacts;     // contact -> colour of its force trace
   int highlightedContact = -1;              // under the mouse
+  // Pick and place (paper Set 2): the tray walls, the hand's path and the fingertips.
+  bool hasWorkCell = false;
+  WorkCellGeometry workCell;
+  std::vector<Vec2> fingers;                // m, fingertip centres
+  std::vector<bool> fingerSlip;             // per fingertip: the friction cone was exceeded
   double time = 0.0;                        // s
   QString caption;                          // top-left text, e.g. the time and scenario name
   QString error;                            // shown in red when the scenario cannot be built
+};
+
+/// The moving part of the content, from a snapshot or a replay frame.
+struct SceneState {
+  std::vector<Vec2> nodes;                  // m
+  std::vector<double> tension;              // N per element
+  std::vector<Eigen::Vector2d> armAngles;   // rad per arm
+  std::vector<Vec2> fingers;                // m per fingertip (pick and place)
+  std::vector<bool> fingerSlip;
+  double time = 0.0;                        // s
+  QString caption;
 };
 
 /// What to draw; all on by default.

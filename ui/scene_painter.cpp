@@ -111,15 +111,17 @@ void paintArms(QPainter& p, const SceneContent& content, const ViewTransform& vi
 }
 
 void paintPlan(QPainter& p, const SceneContent& content, const ViewTransform& view) {
-  // Assignment lines of Fig. 6: from each initial contact to its planned target.
+  // Assignment lines of Fig. 6: from each initial contact to its planned target (not for a gripper,
+  // whose targets are the contacts carried to the place pose).
   for (const Contact& c : content.contacts) {
+    if (content.hasWorkCell) break;
     p.setPen(cosmeticPen(c.reachable ? kAssignmentColor : kUnreachableColor, 1.0));
     p.drawLine(view.toWidget(c.initial), view.toWidget(c.target));
   }
   p.setBrush(Qt::NoBrush);
   for (const Contact& c : content.contacts) {
     p.setPen(cosmeticPen(kInitialColor, 1.3));
-    p.drawEllipse(view.toWidget(c.initial), 4.0, 4.0);
+    p.drawEllipse(view.toWidget(c.initial), 4.5, 4.5);
   }
   for (const Contact& c : content.contacts) {
     if (c.reachable) {
@@ -148,7 +150,8 @@ void paintContacts(QPainter& p, const SceneContent& content, const ViewTransform
     const bool hot = static_cast<int>(c) == content.highlightedContact;
     p.setPen(cosmeticPen(Qt::black, hot ? 2.0 : 1.0));
     p.setBrush(hot ? QColor(255, 220, 0) : QColor(40, 40, 40));
-    p.drawEllipse(at, hot ? 5.0 : 3.2, hot ? 5.0 : 3.2);
+    // Small enough that the initial-contact circle (r = 4.5 px) stays visible around it at t = 0.
+    p.drawEllipse(at, hot ? 5.0 : 2.4, hot ? 5.0 : 2.4);
   }
 }
 
@@ -239,6 +242,38 @@ void paintScaleBar(QPainter& p, const ViewTransform& view, const QRectF& viewpor
   p.drawText(QPointF(left.x(), left.y() - 8.0), text);
 }
 
+void paintWorkCell(QPainter& p, const SceneContent& content, const ViewTransform& view) {
+  if (!content.hasWorkCell) return;
+  const WorkCellGeometry& cell = content.workCell;
+  p.setPen(cosmeticPen(QColor(90, 90, 90), 1.0));
+  p.setBrush(QColor(205, 205, 210));
+  for (const auto& wall : cell.walls) {
+    QPolygonF polygon;
+    for (const Vec2& corner : wall) polygon << view.toWidget(corner);
+    p.drawPolygon(polygon);
+  }
+  if (cell.path.size() >= 2) {
+    QPolygonF path;
+    for (const Vec2& q : cell.path) path << view.toWidget(q);
+    p.setPen(cosmeticPen(QColor(44, 160, 44), 1.4, Qt::DashDotLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolyline(path);
+  }
+  p.setPen(cosmeticPen(QColor(44, 120, 44), 1.4));
+  drawCross(p, view.toWidget(cell.pick), 5.0);
+  drawCross(p, view.toWidget(cell.place), 5.0);
+}
+
+void paintFingers(QPainter& p, const SceneContent& content, const ViewTransform& view) {
+  const double r = std::max(content.workCell.fingertipRadius * view.pixelsPerMetre, 3.0);
+  for (std::size_t f = 0; f < content.fingers.size(); ++f) {
+    const bool slip = f < content.fingerSlip.size() && content.fingerSlip[f];
+    p.setPen(cosmeticPen(slip ? QColor(200, 0, 0) : QColor(40, 40, 40), slip ? 2.5 : 1.2));
+    p.setBrush(slip ? QColor(255, 150, 150, 180) : QColor(160, 160, 170, 180));
+    p.drawEllipse(view.toWidget(content.fingers[f]), r, r);
+  }
+}
+
 }  // namespace
 
 bool armJoints(const SceneContent& content, int c, Vec2* elbow, Vec2* tip) {
@@ -268,8 +303,14 @@ QRectF sceneWorldBounds(const SceneContent& content) {
   for (const Vec2& p : content.initialOutline) add(p);
   for (const Vec2& p : content.desiredOutline) add(p);
   for (const Vec2& p : content.controlPoints) add(p);
+  if (content.hasWorkCell) {
+    for (const auto& wall : content.workCell.walls)
+      for (const Vec2& corner : wall) add(corner);
+    for (const Vec2& q : content.workCell.path) add(q);
+  }
+  for (const Vec2& f : content.fingers) add(f);
   for (std::size_t c = 0; c < content.contacts.size(); ++c) {
-    add(content.contacts[c].base);
+    if (!content.hasWorkCell) add(content.contacts[c].base);
     add(content.contacts[c].target);
     Vec2 elbow;
     Vec2 tip;
@@ -287,7 +328,9 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
   painter.setRenderHint(QPainter::Antialiasing, true);
 
   const double range = tensionLegendRange(content.tension);
-  if (layers.arms) paintArms(painter, content, view);
+  paintWorkCell(painter, content, view);
+  // A gripper's fingers are not arms: its contacts have no arm to draw.
+  if (layers.arms && !content.hasWorkCell) paintArms(painter, content, view);
   if (layers.mesh) paintMesh(painter, content, view, range);
 
   painter.setBrush(Qt::NoBrush);
@@ -302,6 +345,7 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
     painter.drawPolyline(toPolygon(content.desiredOutline, view));
   }
   if (layers.targets) paintPlan(painter, content, view);
+  paintFingers(painter, content, view);
   paintContacts(painter, content, view);
   paintHandles(painter, content, view);
 

@@ -37,18 +37,24 @@ void SceneView::setContent(SceneContent content) {
   update();
 }
 
-void SceneView::setState(const std::vector<Vec2>& nodes, const std::vector<double>& tension,
-                         const std::vector<Eigen::Vector2d>& armAngles, double time, const QString& caption) {
-  if (nodes.size() == content_.mesh.nodes.size()) content_.nodes = nodes;
-  content_.tension = tension.size() == content_.mesh.elements.size() ? tension : std::vector<double>{};
-  if (armAngles.size() == content_.contacts.size()) content_.armAngles = armAngles;
-  content_.time = time;
-  content_.caption = caption;
+void SceneView::setState(const SceneState& state) {
+  if (state.nodes.size() == content_.mesh.nodes.size()) content_.nodes = state.nodes;
+  content_.tension = state.tension.size() == content_.mesh.elements.size() ? state.tension : std::vector<double>{};
+  if (state.armAngles.size() == content_.contacts.size()) content_.armAngles = state.armAngles;
+  content_.fingers = state.fingers;
+  content_.fingerSlip = state.fingerSlip;
+  content_.time = state.time;
+  content_.caption = state.caption;
   update();
 }
 
 void SceneView::setPickedContacts(const std::map<int, QColor>& picked) {
   content_.pickedContacts = picked;
+  update();
+}
+
+void SceneView::setError(const QString& error) {
+  content_.error = error;
   update();
 }
 

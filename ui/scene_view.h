@@ -22,10 +22,12 @@ public:
   /// Replaces what is drawn. The view is fitted to the first content; later ones keep the view
   /// (fitToView() refits; the window does so when a scenario is opened).
   void setContent(SceneContent content);
-  /// Only the moving parts: node positions, tensions, arm angles, time and caption.
-  void setState(const std::vector<Vec2>& nodes, const std::vector<double>& tension,
-                const std::vector<Eigen::Vector2d>& armAngles, double time, const QString& caption);
+  /// Only the moving parts: node positions, tensions, arm angles, fingers, time and caption.
+  /// Parts whose size does not match the content's topology are ignored.
+  void setState(const SceneState& state);
   void setPickedContacts(const std::map<int, QColor>& picked);
+  /// The red message at the bottom (why the scenario cannot be built or run); empty hides it.
+  void setError(const QString& error);
   /// Whether drags edit the scenario (off while a run is live); clicks still pick traces.
   void setEditingEnabled(bool enabled) { editingEnabled_ = enabled; }
   bool editingEnabled() const { return editingEnabled_; }

@@ -8,7 +8,7 @@ namespace rheo::ui {
 
 SimulationController::SimulationController(QObject* parent) : QObject(parent) {
   qRegisterMetaType<RunProgressPtr>();
-  worker_ = new SimulationWorker(simulationMutex_, simulation_);
+  worker_ = new SimulationWorker(simulationMutex_, simulation_, latestGeneration_);
   worker_->moveToThread(&thread_);
   connect(worker_, &SimulationWorker::progress, this, &SimulationController::onProgress);
   connect(worker_, &SimulationWorker::loadFailed, this, &SimulationController::onLoadFailed);
@@ -28,6 +28,7 @@ void SimulationController::load(const Scenario& scenario) {
   worker_->requestStop();
   scenario_ = scenario;
   ++generation_;
+  latestGeneration_ = generation_;
   recording_.clear();
   snapshot_ = Snapshot{};
   realTimeFactor_ = wallSeconds_ = 0.0;

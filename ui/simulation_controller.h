@@ -25,6 +25,7 @@
 #include <QObject>
 #include <QString>
 #include <QThread>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -118,6 +119,7 @@ private:
 
   Scenario scenario_;
   quint64 generation_ = 0;
+  std::atomic<quint64> latestGeneration_{0};  // generation_, readable by the worker
   quint64 commandSerial_ = 0;
   State state_ = State::Empty;
   bool awaitingLoad_ = false;  // load() was queued, its first progress has not arrived

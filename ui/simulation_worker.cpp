@@ -14,8 +14,9 @@ constexpr int kPacedTickMs = 15;            // ms between slices at a finite spe
 bool isTerminal(RunStatus s) { return s == RunStatus::Finished || s == RunStatus::Diverged || s == RunStatus::Error; }
 }  // namespace
 
-SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<Simulation>& simulation)
-    : mutex_(simulationMutex), simulation_(simulation), timer_(this) {
+SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<Simulation>& simulation,
+                                   const std::atomic<quint64>& latestGeneration)
+    : mutex_(simulationMutex), latestGeneration_(latestGeneration), simulation_(simulation), timer_(this) {
   timer_.setSingleShot(true);
   connect(&timer_, &QTimer::timeout, this, &SimulationWorker::tick);
   wall_.start();
@@ -25,6 +26,9 @@ SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<
 double SimulationWorker::endTime() const { return simulation_ ? simulation_->scenario().integrator.tEnd : 0.0; }
 
 void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint64 command) {
+  // A drag queues a load per mouse move; building all of them would lag behind. Only the newest
+  // counts (it is queued after this one).
+  if (generation != latestGeneration_.load()) return;
   timer_.stop();
   running_ = false;
   command_ = command;

@@ -8,6 +8,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
+#include <atomic>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -19,7 +20,8 @@ class SimulationWorker : public QObject {
   Q_OBJECT
 
 public:
-  SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<Simulation>& simulation);
+  SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<Simulation>& simulation,
+                   const std::atomic<quint64>& latestGeneration);
 
   void load(const Scenario& scenario, quint64 generation, quint64 command);
   /// Advances until `until` (s; infinity: the end time) at the current speed.
@@ -49,6 +51,7 @@ private:
   double nextSliceEnd() const;
 
   std::mutex& mutex_;
+  const std::atomic<quint64>& latestGeneration_;  // the controller's newest load: older ones are skipped
   std::shared_ptr<Simulation>& simulation_;  // owned here in effect; shared with the controller's lock
   std::mutex advancingMutex_;
   Simulation* advancing_ = nullptr;  // set while advanceTo runs, for requestStop() from the GUI thread

@@ -45,6 +45,9 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, const QString& yTitle, bool
   setMinimumSize(280, 180);
   chart()->setTitle(title);
   chart()->legend()->setAlignment(Qt::AlignBottom);
+  QFont legendFont = chart()->legend()->font();
+  legendFont.setPointSizeF(legendFont.pointSizeF() * 0.85);
+  chart()->legend()->setFont(legendFont);
   chart()->setMargins(QMargins(4, 4, 4, 4));
   chart()->setAnimationOptions(QChart::NoAnimation);
 
@@ -154,23 +157,28 @@ QVector<QPointF> TimeSeriesPlot::displayedData(const QString& key) const {
 }
 
 void TimeSeriesPlot::archiveTraces(const QString& runLabel) {
-  bool any = false;
+  int kept = 0;
   const QColor color = kRunPalette[archivedRuns_ % static_cast<int>(std::size(kRunPalette))];
   for (Trace& t : traces_) {
     if (t.archived || t.data.isEmpty()) continue;
     t.archived = true;
     t.name = runLabel + QStringLiteral(": ") + t.name;
     t.series->setName(t.name);
-    // Forces of several contacts in one run: vary the lightness so they stay apart.
-    const QColor c = any ? color.lighter(125) : color;
+    // Several traces of one run (forces at several contacts): one colour, lighter for each further
+    // trace, and one legend entry for the run, so the legend stays readable with many runs.
+    const QColor c = kept == 0 ? color : color.lighter(100 + 20 * kept);
     QPen pen(c, 1.4, Qt::DashLine);
     pen.setCosmetic(true);
     t.series->setPen(pen);
-    any = true;
+    for (QLegendMarker* marker : chart()->legend()->markers(t.series)) {
+      marker->setVisible(kept == 0);
+      marker->setLabel(runLabel);
+    }
+    ++kept;
   }
   // Traces of the current run with no data are dropped; they would only clutter the legend.
   clearTraces();
-  if (!any) return;
+  if (kept == 0) return;
   ++archivedRuns_;
   // Keep the newest kMaxArchivedRuns runs: drop the oldest archived series beyond that.
   QStringList labels;
@@ -276,10 +284,22 @@ QVector<QPointF> TimeSeriesPlot::forDisplay(const QVector<QPointF>& data) const 
 }
 
 void TimeSeriesPlot::refreshSeries(Trace& trace, bool fullResolution) {
+  const auto range = xRange();
+  Trace::Key key;
+  key.size = trace.data.size();
+  key.x0 = range.first;
+  key.x1 = range.second;
+  key.buckets = static_cast<int>(chart()->plotArea().width());
+  key.full = fullResolution;
+  key.log = logarithmic_;
+  key.floor = logarithmic_ ? logFloor() : 0.0;
+  // Earlier runs do not change while a run is live: only redraw what did.
+  if (key == trace.shown) return;
   const bool saved = fullResolution_;
   fullResolution_ = fullResolution;
   trace.series->replace(forDisplay(trace.data));
   fullResolution_ = saved;
+  trace.shown = key;
 }
 
 void TimeSeriesPlot::scheduleRefresh() {

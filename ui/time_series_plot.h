@@ -90,6 +90,14 @@ private:
     QLineSeries* series = nullptr;
     QVector<QPointF> data;  // full resolution
     bool archived = false;
+    // What the displayed series was made from; an unchanged key skips the decimation.
+    struct Key {
+      qsizetype size = -1;
+      double x0 = 0.0, x1 = 0.0, floor = 0.0;
+      int buckets = 0;
+      bool full = false, log = false;
+      bool operator==(const Key&) const = default;
+    } shown;
   };
   Trace* find(const QString& key);
   const Trace* find(const QString& key) const;

@@ -1,5 +1,8 @@
 // rheoshape-cli as a user runs it: every output file and column, the exit codes, and refusal of
 // each kind of bad scenario with a message that names the field.
+#include "core/mesh.h"
+#include "core/shape.h"
+
 #include <QtTest>
 
 #include <QDir>
@@ -144,6 +147,27 @@ private slots:
       QVERIFY(!r.err.contains("terminate called"));
     }
     QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
+  }
+
+  void runsOnAMeshFile() {
+    // A mesh from a JSON file: the paper's disc written out, then read back by a scenario.
+    QTemporaryDir dir;
+    const rheo::Mesh mesh = rheo::generateMesh(*rheo::makeCurve(rheo::paperCircle()), rheo::MeshSpec{});
+    writeScenario(dir, "disc.json", QByteArray::fromStdString(rheo::meshToJson(mesh)));
+    const QString path = writeScenario(dir, "s.json", R"({"format": "rheoshape-scenario", "version": 1,
+        "object": {"mesh": {"file": "disc.json"}}, "integrator": {"t_end_s": 0.5}})");
+    const Result r = runCli({"run", path, "--out", dir.filePath("o")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QFile summaryFile(dir.filePath("o/summary.json"));
+    QVERIFY(summaryFile.open(QIODevice::ReadOnly));
+    const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
+    QCOMPARE(summary["nodes"].toInt(), 145);
+    QCOMPARE(summary["elements"].toInt(), 360);
+    // A mesh file with a bad index is refused naming it.
+    writeScenario(dir, "disc.json", R"({"nodes": [[0,0],[0.01,0],[0,0.01]], "elements": [[0,1],[1,7],[2,0]], "boundary": [0,1,2]})");
+    const Result bad = runCli({"validate", path});
+    QCOMPARE(bad.exitCode, 2);
+    QVERIFY2(bad.err.contains("elements[1]"), qPrintable(bad.err));
   }
 
   void divergingRunStopsAndKeepsItsRecord() {

@@ -119,6 +119,14 @@ void compareScenarios(const Scenario& a, const Scenario& b) {
   QCOMPARE(g.shapeControl, h.shapeControl);
   QVERIFY(g.pickPosition == h.pickPosition && g.placePosition == h.placePosition);
   QVERIFY(g.duration == h.duration);
+  QVERIFY(g.openRadius == h.openRadius);
+  QVERIFY(g.waypoints == h.waypoints);
+  QVERIFY(g.approachTime == h.approachTime && g.closeTime == h.closeTime && g.squeezeTime == h.squeezeTime);
+  QVERIFY(g.liftTime == h.liftTime && g.carryTime == h.carryTime && g.lowerTime == h.lowerTime && g.openTime == h.openTime);
+  QVERIFY(g.walls == h.walls);
+  QVERIFY(g.penetrationTolerance == h.penetrationTolerance);
+  QVERIFY(g.shapeKp == h.shapeKp && g.shapeKd == h.shapeKd && g.stickStiffness == h.stickStiffness);
+  QVERIFY(g.macroStep == h.macroStep);
 }
 
 // A scenario in which every field differs from the default, with values that need all 17 digits.
@@ -158,7 +166,17 @@ Scenario everyFieldChanged() {
   s.planner.seedSamples = 360;
   s.planner.tolerance = 1e-10;
   s.integrator = IntegratorSpec{20.0, 0.02, 0.1, 1e-7, 1e-10, 0.25};
-  s.gripper = GripperSpec{1.2, 2.5, 9.80665, 0.01, true, Vec2(0.1, -0.05), Vec2(-0.2, 0.3), 12.0};
+  s.gripper.frictionCoefficient = 1.2, s.gripper.gripForce = 2.5, s.gripper.gravity = 9.80665;
+  s.gripper.fingertipRadius = 0.01, s.gripper.shapeControl = true;
+  s.gripper.pickPosition = Vec2(0.1, -0.05), s.gripper.placePosition = Vec2(-0.2, 0.3), s.gripper.duration = 12.0;
+  s.gripper.openRadius = 0.07;
+  s.gripper.waypoints = {Vec2(0.05, 0.1), Vec2(-0.1, 0.2)};
+  s.gripper.approachTime = 0.25, s.gripper.closeTime = 0.75, s.gripper.squeezeTime = 1.5, s.gripper.liftTime = 0.5;
+  s.gripper.carryTime = 5.0, s.gripper.lowerTime = 0.5, s.gripper.openTime = 1.5;
+  s.gripper.walls = {TrayWall{Vec2(-0.3, 0.2), Vec2(-0.29, 0.4)}};
+  s.gripper.penetrationTolerance = 2e-4;
+  s.gripper.shapeKp = 1000.0 / 3.0, s.gripper.shapeKd = 25.0, s.gripper.stickStiffness = 1500.0;
+  s.gripper.macroStep = 5e-4;
   return s;
 }
 
@@ -280,7 +298,10 @@ private slots:
     QTest::newRow("ControllerSpec") << qulonglong(sizeof(ControllerSpec)) << 2 * d + sizeof(RobustSpec);
     QTest::newRow("PlannerOptions") << qulonglong(sizeof(PlannerOptions)) << v + d /* int, padded */ + d;
     QTest::newRow("IntegratorSpec") << qulonglong(sizeof(IntegratorSpec)) << 6 * d;
-    QTest::newRow("GripperSpec") << qulonglong(sizeof(GripperSpec)) << 4 * d + v /* bool, padded */ + 2 * v + v /* double, padded */;
+    QTest::newRow("TrayWall") << qulonglong(sizeof(TrayWall)) << 2 * v;
+    QTest::newRow("GripperSpec") << qulonglong(sizeof(GripperSpec))
+                                 << 4 * d + v /* bool, padded */ + 2 * v + 2 * d /* duration, open radius */ +
+                                        vec /* waypoints */ + 7 * d /* phases */ + vec /* walls */ + 5 * d;
     QTest::newRow("MeshSpec") << qulonglong(sizeof(MeshSpec)) << d /* int, padded */ + vec + str;
     QTest::newRow("ActuatorSpec") << qulonglong(sizeof(ActuatorSpec))
                                   << d /* int */ + d + vec + sizeof(ArmParameters) + d + vec + d /* int */;
@@ -483,6 +504,14 @@ private slots:
     row("negative grip", doc(R"("gripper": {"grip_force_N": -1})"), "gripper.grip_force_N", "must be >= 0");
     row("zero duration", doc(R"("gripper": {"duration_s": 0})"), "gripper.duration_s", "(0, 1e5] s");
     row("zero fingertip", doc(R"("gripper": {"fingertip_radius_m": 0})"), "gripper.fingertip_radius_m", "must be > 0");
+    row("open radius inside the finger", doc(R"("gripper": {"open_radius_m": 0.005})"), "gripper.open_radius_m",
+        "larger than fingertip_radius_m");
+    row("phases too long", doc(R"("gripper": {"carry_s": 9})"), "gripper.duration_s", "longer than");
+    row("zero lift", doc(R"("gripper": {"lift_s": 0})"), "gripper.lift_s", "must be > 0");
+    row("wall upside down", doc(R"("gripper": {"walls_m": [[[0.3, 0.1], [0.2, 0.2]]]})"), "gripper.walls_m[0]",
+        "above and right");
+    row("wall with one corner", doc(R"("gripper": {"walls_m": [[[0.3, 0.1]]]})"), "gripper.walls_m[0]", "two corners");
+    row("macro step too long", doc(R"("gripper": {"macro_step_s": 0.1})"), "gripper.macro_step_s", "[1e-5, 0.01]");
     // Shapes: parameters (from makeCurve), self-intersection, zero area.
     row("negative radius", doc(R"("object": {"shape": {"radius_m": -0.04}})"), "object.shape", "radius: must be > 0");
     row("zero semi-axis", doc(R"("target": {"b_m": 0})"), "target", "b: must be > 0");

@@ -8,12 +8,14 @@
 #include "ui/scenario_locator.h"
 #include "ui/shape_presets.h"
 
+#include <QAbstractButton>
 #include <QAction>
 #include <QDir>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QtTest>
 
 using namespace rheo;
@@ -136,6 +138,41 @@ private slots:
     QCOMPARE(presetName(presetOf(w.document()->scenario().target)), QStringLiteral("Square"));
     QVERIFY(w.document()->fileName().isEmpty());
     QVERIFY(w.windowTitle().contains(QStringLiteral("example")));
+  }
+
+  void unsavedChangesArePromptedFor() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    Scenario edited = doc->scenario();
+    edited.controller.kd = 77.0;
+    doc->edit(edited, QStringLiteral("kd"));
+    // Answer the prompt the way a user would: find the message box and press a button.
+    const auto answerWith = [](QMessageBox::StandardButton button, bool* seen) {
+      QTimer::singleShot(50, [button, seen] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (!box) return;
+        *seen = box->text().contains(QStringLiteral("unsaved"));
+        QTest::mouseClick(static_cast<QWidget*>(box->button(button)), Qt::LeftButton);
+      });
+    };
+    bool seen = false;
+    answerWith(QMessageBox::Cancel, &seen);
+    w.newDocument();
+    QVERIFY(seen);
+    QCOMPARE(doc->scenario().controller.kd, 77.0);  // cancelled: nothing lost
+    QVERIFY(doc->isDirty());
+    seen = false;
+    answerWith(QMessageBox::Discard, &seen);
+    w.newDocument();
+    QVERIFY(seen);
+    QCOMPARE(doc->scenario().controller.kd, Scenario{}.controller.kd);
+    QVERIFY(!doc->isDirty());
+    // A clean document is replaced without a question.
+    seen = false;
+    w.newDocument();
+    QVERIFY(!seen);
   }
 
   void defaultScenarioIsTheBundledOne() {

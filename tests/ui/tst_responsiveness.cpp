@@ -37,14 +37,15 @@ private slots:
     Scenario s = doc->scenario();
     s.integrator.tEnd = 200.0;
     doc->edit(s, QStringLiteral("200 s"));
-    QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
+    QTRY_VERIFY(!controller->isLoading());
+    QVERIFY2(controller->state() == SimulationController::State::Ready, qPrintable(controller->message()));
 
     QTest::keyClick(&w, Qt::Key_F5);
     QTRY_VERIFY(controller->time() > 0.0);
     const auto stillRunning = [&] {
       return controller->state() == SimulationController::State::Running && controller->time() < 200.0;
     };
-    QVERIFY(stillRunning());
+    QVERIFY2(stillRunning(), qPrintable(QStringLiteral("state %1, t = %2 s: %3").arg(int(controller->state())).arg(controller->time()).arg(controller->message())));
     double t = controller->time();
     int handled = 0;
 
@@ -97,7 +98,7 @@ private slots:
     // 6. Hovering over a plot shows a read-out.
     TimeSeriesPlot* rms = w.plots()->rmsPlot();
     QSignalSpy readout(rms, &TimeSeriesPlot::hoverReadoutChanged);
-    const QPoint inside = rms->mapFromScene(rms->chart()->mapToScene(rms->chart()->plotArea().center())).toPoint();
+    const QPoint inside = rms->mapFromScene(rms->chart()->mapToScene(rms->chart()->plotArea().center()));
     QTest::mouseMove(rms, inside);
     QMouseEvent move(QEvent::MouseMove, QPointF(inside), rms->mapToGlobal(QPointF(inside)), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
     QApplication::sendEvent(rms->viewport(), &move);

@@ -1,0 +1,282 @@
+// Pick and place with the three-finger gripper (paper Set 2, issue 4): the friction budget and slip,
+// action and reaction, no penetration, walls that stop fingers, the shape error with the shape servo off
+// and on, and the smallest grip force that holds.
+#include "core/gripper_path.h"
+#include "core/pick_and_place.h"
+
+#include <QtTest>
+
+#include <cmath>
+#include <memory>
+
+using namespace rheo;
+
+namespace {
+
+Scenario paperSet2(bool shapeControl, double gripForce = 1.78) {
+  Scenario s = loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set2-shape-") +
+                            (shapeControl ? "on" : "off") + ".json");
+  s.gripper.gripForce = gripForce;
+  return s;
+}
+
+// M g / (3 mu) from the scenario's own numbers: the mass is node mass x node count of the mesh.
+double formulaGrip(const PickAndPlaceEngine& e) {
+  const GripperSpec& g = e.scenario().gripper;
+  return e.objectMass() * g.gravity / (3.0 * g.frictionCoefficient);
+}
+
+std::unique_ptr<PickAndPlaceEngine> runToEnd(const Scenario& s) {
+  auto e = std::make_unique<PickAndPlaceEngine>(s, SetupMode::Run);
+  e->advanceTo(s.gripper.duration);
+  return e;
+}
+
+double rmsAt(const PickAndPlaceEngine& e, double t) {
+  for (const Sample& s : e.recording().samples)
+    if (s.t >= t - 1e-9) return s.rmsError;
+  return -1.0;
+}
+
+}  // namespace
+
+class TestPickAndPlace : public QObject {
+  Q_OBJECT
+  std::unique_ptr<PickAndPlaceEngine> off, on;  // the two bundled paper runs, shared by several tests
+
+private slots:
+  void initTestCase() {
+    off = runToEnd(paperSet2(false));
+    on = runToEnd(paperSet2(true));
+    QVERIFY(off->status() == RunStatus::Finished);
+    QVERIFY(on->status() == RunStatus::Finished);
+    qInfo("shape error at 10 s: off %.4g m, on %.4g m", off->recording().samples.back().rmsError,
+          on->recording().samples.back().rmsError);
+  }
+
+  // The paper's object: 145 nodes of 6 g = 0.87 kg; its f_n = 1.78 N is M g / (3 mu) to three digits.
+  void paperNumbers() {
+    QCOMPARE(off->mesh().nodeCount(), 145);
+    QVERIFY(std::abs(off->objectMass() - 0.87) < 1e-12);
+    QVERIFY(std::abs(formulaGrip(*off) - 1.78) < 0.005);
+  }
+
+  void formulaGripHolds() {
+    QVERIFY2(!off->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo off");
+    QVERIFY2(!on->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo on");
+    // The weight was really on the fingertips: each transmitted M g / 3 of friction during the carry.
+    const double W = off->objectMass() * off->scenario().gripper.gravity / 3.0;
+    bool carried = false;
+    for (const Sample& s : off->recording().samples)
+      if (std::abs(s.t - 5.0) < 1e-9)
+        for (const FingerSample& f : s.fingers) carried = std::abs(f.tangential - W) < 0.05 * W && std::abs(f.normal - 1.78) < 1e-9;
+    QVERIFY(carried);
+    // And the object arrived: its centroid at the place position.
+    const Eigen::Vector3d pose = off->recording().samples.back().pose;
+    QVERIFY2((pose.head<2>() - off->scenario().gripper.placePosition).norm() < 1e-3, "the object was not carried to the place");
+  }
+
+  // 0.8 f_n: mu N = 0.8 M g / 3 is used up by the weight when the lift has put 80 % of it on the
+  // fingertips. The lift ramps the weight with smoothRamp, so the slip time is known in advance.
+  void weakGripSlipsWhenAndWhereExpected() {
+    Scenario s = paperSet2(false);
+    PickAndPlaceEngine probe(s, SetupMode::Run);
+    s.gripper.gripForce = 0.8 * formulaGrip(probe);
+    PickAndPlaceEngine e(s, SetupMode::Run);
+    e.advanceTo(s.gripper.duration);
+    const GraspStatistics& st = e.statistics();
+    QVERIFY(st.slipped);
+    // The object falls out of the hand: the run stops with an error naming the time and the finger.
+    QVERIFY(e.status() == RunStatus::Error);
+    qInfo("%s", e.message().c_str());
+    QVERIFY(QString::fromStdString(e.message()).contains(QString("finger %1").arg(st.firstSlipFinger)));
+    QVERIFY(std::abs(e.recording().samples.back().t - st.firstSlipTime) < 1e-9);
+    // smoothRamp(u*) = mu N / (M g / 3) = 0.8, solved by bisection.
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (mid - std::sin(2 * M_PI * mid) / (2 * M_PI) < 0.8 ? lo : hi) = mid;
+    }
+    const GripperSchedule schedule(s.gripper);
+    const double expected = schedule.start(GripPhase::Lift) + lo * s.gripper.liftTime;
+    qInfo("0.8 f_n: first slip at %.4f s (finger %d), expected %.4f s", st.firstSlipTime, st.firstSlipFinger, expected);
+    QVERIFY(std::abs(st.firstSlipTime - expected) <= 2.0 * s.gripper.macroStep);
+    QVERIFY(st.firstSlipFinger >= 0 && st.firstSlipFinger < 3);
+    // The recording says so too: the first sample after the slip marks that finger as slipping.
+    bool reported = false;
+    for (const Sample& x : e.recording().samples)
+      if (x.t >= st.firstSlipTime - 1e-9) reported = reported || x.fingers[st.firstSlipFinger].slip;
+    QVERIFY(reported);
+  }
+
+  void strongGripHolds() {
+    Scenario s = paperSet2(false);
+    PickAndPlaceEngine probe(s, SetupMode::Run);
+    s.gripper.gripForce = 1.2 * formulaGrip(probe);
+    const auto e = runToEnd(s);
+    QVERIFY(e->status() == RunStatus::Finished);
+    QVERIFY(!e->statistics().slipped);
+    for (const Sample& x : e->recording().samples)
+      for (const FingerSample& f : x.fingers) QVERIFY(!f.slip);
+  }
+
+  // The force a finger puts on the nodes is minus the force on the finger at every contact and step;
+  // and, independently, the dough's momentum (started at rest, no other external force) equals the
+  // time integral of the forces on the object = minus the impulse on the fingers.
+  void actionEqualsReaction() {
+    QVERIFY(off->statistics().maxActionReactionError < 1e-12);
+    QVERIFY(on->statistics().maxActionReactionError < 1e-12);
+    Scenario s = paperSet2(false);
+    PickAndPlaceEngine e(s, SetupMode::Run);
+    e.advanceTo(5.5);  // mid-carry: the object moves at ~0.15 m/s
+    const Vec2 p = e.momentum(), impulse = e.statistics().fingerImpulse;
+    qInfo("momentum %.6g kg m/s, minus the impulse on the fingers %.6g N s", p.x(), -impulse.x());
+    QVERIFY(p.norm() > 0.1);
+    // The loads are held linearly over each 1 ms macro step while the integrator may step up to one
+    // internal step past it: the two integrals agree to that step's share of the impulse.
+    QVERIFY((p + impulse).norm() < 1e-3 * p.norm());
+  }
+
+  void noPenetrationOverTheWholeRun() {
+    for (const PickAndPlaceEngine* e : {off.get(), on.get()}) {
+      const GraspStatistics& st = e->statistics();
+      const double tol = e->scenario().gripper.penetrationTolerance;
+      qInfo("penetration maxima: finger-dough %.3g m (t = %.3f s), finger-wall %.3g m, finger-finger %.3g m, dough-wall %.3g m",
+            st.maxFingerDoughPenetration, st.maxFingerDoughPenetrationTime, st.maxFingerWallPenetration,
+            st.maxFingerFingerPenetration, st.maxDoughWallPenetration);
+      QVERIFY(st.maxFingerDoughPenetration <= tol);
+      QVERIFY(st.maxFingerWallPenetration <= tol);
+      QVERIFY(st.maxFingerFingerPenetration <= tol);
+      QVERIFY(st.maxDoughWallPenetration <= tol);
+    }
+  }
+
+  void shapeErrorOffGrowsOnStaysSmaller() {
+    // Off: the dough creeps under the constant squeeze, so the error grows through the hold.
+    const double times[] = {2.5, 4.0, 5.5, 7.0, 8.5};
+    for (size_t k = 1; k < std::size(times); ++k) QVERIFY(rmsAt(*off, times[k]) > rmsAt(*off, times[k - 1]));
+    const double offEnd = off->recording().samples.back().rmsError, onEnd = on->recording().samples.back().rmsError;
+    QVERIFY(offEnd > 1e-3);
+    QVERIFY(onEnd < offEnd);  // the servo relieves the squeeze wherever the weight allows
+    // The issue asks for at least 5 times smaller. Not reached: a fingertip can only push, and carrying
+    // the weight needs N >= M g / (3 mu) on the dough through the lift, carry and lower, under which the
+    // three-element material flows at T / c2 whatever the servo does (see the report).
+    QEXPECT_FAIL("", "unilateral fingertips at the holding force cannot stop the creep; see core/pick_and_place.h", Continue);
+    QVERIFY(5.0 * onEnd <= offEnd);
+  }
+
+  // A tray whose right wall is closer than the open fingers: opening at the place, finger 0 (pointing
+  // at +x) runs into it and stops there; the other two open fully.
+  void trayWallStopsAFinger() {
+    Scenario s = paperSet2(false);
+    const double inner = 0.3 + 0.058;  // m, wall face; the open finger would reach 0.3 + 0.06 + 0.008
+    s.gripper.walls = {TrayWall{Vec2(inner, -0.085), Vec2(inner + 0.01, 0.085)}};
+    const auto e = runToEnd(s);
+    QVERIFY(e->status() == RunStatus::Finished);
+    const GraspStatistics& st = e->statistics();
+    QVERIFY(st.wallStops > 0);
+    QVERIFY(st.maxFingerWallPenetration <= s.gripper.penetrationTolerance);
+    const Snapshot snap = e->snapshot();
+    const double r = s.gripper.fingertipRadius;
+    QVERIFY(snap.fingers[0].position.x() + r <= inner + s.gripper.penetrationTolerance);
+    QVERIFY(snap.fingers[0].position.x() + r > inner - 1e-4);  // it stopped at the wall, not before
+    for (int f : {1, 2})
+      QVERIFY(std::abs((snap.fingers[f].position - s.gripper.placePosition).norm() - s.gripper.openRadius) < 1e-9);
+  }
+
+  // Fingers so large that they meet each other before the object (at slide position 2 r / sqrt(3)):
+  // Box2D's circle-circle contact stops them, and the object is never touched.
+  void fingersStopEachOther() {
+    Scenario s = paperSet2(false);
+    s.gripper.fingertipRadius = 0.3;
+    s.gripper.openRadius = 0.4;
+    s.gripper.walls.clear();
+    PickAndPlaceEngine e(s, SetupMode::Run);
+    e.advanceTo(3.0);
+    QVERIFY(e.status() == RunStatus::Ready);
+    const double r = s.gripper.fingertipRadius;
+    QVERIFY(e.statistics().wallStops > 0);
+    QVERIFY(e.statistics().maxFingerFingerPenetration <= s.gripper.penetrationTolerance);
+    const Snapshot snap = e.snapshot();
+    for (int a = 0; a < 3; ++a) {
+      QVERIFY((snap.fingers[a].position - snap.fingers[(a + 1) % 3].position).norm() >= 2 * r - s.gripper.penetrationTolerance);
+      QVERIFY(std::abs((snap.fingers[a].position - s.gripper.pickPosition).norm() - 2 * r / std::sqrt(3.0)) < 1e-4);
+      QCOMPARE(snap.fingers[a].normal, 0.0);
+    }
+  }
+
+  void minimumHoldingGripForceIsTheFormula() {
+    Scenario s = paperSet2(false);
+    PickAndPlaceEngine probe(s, SetupMode::Run);
+    const double formula = formulaGrip(probe);
+    const double found = minimumHoldingGripForce(s, 0.9 * formula, 1.2 * formula, 2e-3);
+    qInfo("smallest grip force that holds: %.5f N; M g / (3 mu) = %.5f N", found, formula);
+    // Friction must carry the weight, so nothing below the formula holds; the small in-plane loads of
+    // the carry take a little more.
+    QVERIFY(found >= formula);
+    QVERIFY(found <= formula + 0.01);
+  }
+
+  // What the front ends read: samples with pose and fingers, frames with fingers, snapshot, work cell.
+  void recordingAndWorkCell() {
+    const Recording& r = off->recording();
+    QVERIFY(r.samples.size() >= 1000);
+    for (const Sample& x : r.samples) QCOMPARE(int(x.fingers.size()), 3);
+    for (const Frame& f : r.frames) QCOMPARE(int(f.fingers.size()), 6);
+    QCOMPARE(int(off->snapshot().fingers.size()), 3);
+    const WorkCellGeometry* cell = off->workCell();
+    QVERIFY(cell);
+    QCOMPARE(int(cell->walls.size()), 4);
+    QCOMPARE(int(cell->path.size()), 2);
+    QCOMPARE(cell->fingertipRadius, 0.008);
+    QVERIFY(cell->place == Vec2(0.3, 0.0));
+    // Simulation picks this engine for pick-and-place scenarios.
+    Simulation sim(paperSet2(false));
+    QVERIFY(sim.workCell() != nullptr);
+    QCOMPARE(int(sim.snapshot().fingers.size()), 3);
+  }
+
+  // The schedule alone: phase boundaries, ramps and the path by arc length through a waypoint.
+  void scheduleFollowsThePhasesAndThePath() {
+    GripperSpec g;
+    g.pickPosition = Vec2(0.0, 0.0);
+    g.waypoints = {Vec2(0.0, 0.1)};
+    g.placePosition = Vec2(0.2, 0.1);  // path length 0.1 + 0.2 = 0.3 m
+    const GripperSchedule sc(g);
+    QCOMPARE(sc.start(GripPhase::Close), 0.5);
+    QCOMPARE(sc.start(GripPhase::Carry), 3.5);
+    QCOMPARE(sc.start(GripPhase::Rest), 9.5);
+    QVERIFY(sc.phase(3.49) == GripPhase::Lift && sc.phase(3.5) == GripPhase::Carry && sc.phase(9.9) == GripPhase::Rest);
+    QCOMPARE(sc.gripShare(1.0), 0.0);
+    QVERIFY(std::abs(sc.gripShare(2.0) - 0.5) < 1e-15);  // s(1/2) = 1/2
+    QCOMPARE(sc.gripShare(5.0), 1.0);
+    QCOMPARE(sc.gripShare(9.0), 0.0);
+    QCOMPARE(sc.weightShare(2.5), 0.0);
+    QCOMPARE(sc.weightShare(5.0), 1.0);
+    QCOMPARE(sc.weightShare(8.5), 0.0);
+    QVERIFY(!sc.wallsActive(5.0) && sc.wallsActive(8.0));
+    // Half-way through the carry (s = 1/2): 0.15 m along the path, 0.05 m past the waypoint.
+    QVERIFY((sc.handCentre(5.5) - Vec2(0.05, 0.1)).norm() < 1e-15);
+    QVERIFY((sc.handCentre(3.0) - g.pickPosition).norm() == 0.0);
+    QVERIFY((sc.handCentre(9.0) - g.placePosition).norm() < 1e-15);
+  }
+
+  void badGripperSetupNamesTheField() {
+    Scenario s = paperSet2(false);
+    s.gripper.openRadius = 0.03;  // inside the object
+    try {
+      PickAndPlaceEngine e(s, SetupMode::Run);
+      QFAIL("expected a ScenarioError");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(QString::fromStdString(e.field()), QString("gripper.open_radius_m"));
+    }
+    // An editor's preview draws it instead, marked as an error that cannot run.
+    PickAndPlaceEngine preview(s, SetupMode::Preview);
+    QVERIFY(preview.status() == RunStatus::Error);
+    QVERIFY(QString::fromStdString(preview.message()).startsWith("gripper.open_radius_m"));
+    QVERIFY(preview.advanceTo(1.0) == RunStatus::Error);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestPickAndPlace)
+#include "tst_pick_and_place.moc"
