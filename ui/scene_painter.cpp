@@ -187,7 +187,7 @@ void paintTensionLegend(QPainter& p, const QRectF& viewport, double range) {
   label(-range, bar.bottom());
 }
 
-void paintSymbolLegend(QPainter& p, const QRectF& viewport, double top) {
+void paintSymbolLegend(QPainter& p, const QRectF& viewport, double top, bool gripper) {
   const QFontMetricsF fm(p.font());
   double y = top;
   const double x = viewport.left() + 12.0;
@@ -218,14 +218,27 @@ void paintSymbolLegend(QPainter& p, const QRectF& viewport, double top) {
     p.setPen(cosmeticPen(kTargetColor, 1.4));
     drawAsterisk(p, c, 4.5);
   });
-  row(QStringLiteral("unreachable target"), [&](QPointF c) {
-    p.setPen(cosmeticPen(kUnreachableColor, 2.0));
-    drawCross(p, c, 4.5);
-  });
-  row(QStringLiteral("arm (base, elbow, tip)"), [&](QPointF c) {
-    p.setPen(cosmeticPen(kArmColor, 2.4));
-    p.drawLine(c - QPointF(10, 0), c + QPointF(10, -4));
-  });
+  if (!gripper)
+    row(QStringLiteral("unreachable target"), [&](QPointF c) {
+      p.setPen(cosmeticPen(kUnreachableColor, 2.0));
+      drawCross(p, c, 4.5);
+    });
+  if (gripper) {
+    row(QStringLiteral("fingertip (red: slipping)"), [&](QPointF c) {
+      p.setPen(cosmeticPen(QColor(40, 40, 40), 1.2));
+      p.setBrush(QColor(160, 160, 170, 180));
+      p.drawEllipse(c, 5.0, 5.0);
+    });
+    row(QStringLiteral("hand path, pick and place \u00d7"), [&](QPointF c) {
+      p.setPen(cosmeticPen(QColor(44, 160, 44), 1.4, Qt::DashDotLine));
+      p.drawLine(c - QPointF(11, 0), c + QPointF(11, 0));
+    });
+  } else {
+    row(QStringLiteral("arm (base, elbow, tip)"), [&](QPointF c) {
+      p.setPen(cosmeticPen(kArmColor, 2.4));
+      p.drawLine(c - QPointF(10, 0), c + QPointF(10, -4));
+    });
+  }
 }
 
 void paintScaleBar(QPainter& p, const ViewTransform& view, const QRectF& viewport) {
@@ -358,7 +371,7 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
     textTop += fm.height() + 6.0;
   }
   if (layers.legend) {
-    paintSymbolLegend(painter, viewport, textTop);
+    paintSymbolLegend(painter, viewport, textTop, content.hasWorkCell);
     if (!content.tension.empty()) paintTensionLegend(painter, viewport, range);
   }
   if (layers.scaleBar) paintScaleBar(painter, view, viewport);

@@ -4,6 +4,7 @@
 // default bounds, Q_s and lambda, gets there at least ten times sooner and stays there.
 #include "core/scenario.h"
 #include "core/simulation.h"
+#include "paper_runs.h"
 
 #include <QtTest>
 #include <cmath>
@@ -13,19 +14,9 @@ using namespace rheo;
 
 namespace {
 
-Scenario bundled(const QString& name) {
-  return loadScenario((QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
-}
-
-// First time after which the RMS error stays below the threshold to the end, s.
-double settlingTime(const Recording& r, double threshold) {
-  double t = std::numeric_limits<double>::infinity();
-  for (auto it = r.samples.rbegin(); it != r.samples.rend(); ++it) {
-    if (it->rmsError >= threshold) break;
-    t = it->t;
-  }
-  return t;
-}
+using paper_runs::bundled;
+using paper_runs::settlingTime;
+using paper_runs::status;
 
 }  // namespace
 
@@ -52,8 +43,8 @@ private slots:
     QFETCH(QString, shape);
     Simulation nominal(bundled("paper-task2-" + shape + "-nominal.json"));
     Simulation robust(bundled("paper-task2-" + shape + "-robust.json"));
-    QCOMPARE(QString::fromStdString(toString(nominal.run())), QString("ok"));
-    QCOMPARE(QString::fromStdString(toString(robust.run())), QString("ok"));
+    QCOMPARE(status(nominal.run()), QString("ok"));
+    QCOMPARE(status(robust.run()), QString("ok"));
     const double tNominal = settlingTime(nominal.recording(), 1e-4);
     const double tRobust = settlingTime(robust.recording(), 1e-4);
     qInfo("%s: RMS < 1e-4 m from %.2f s (nominal) and %.2f s (robust); final %.2e / %.2e m",

@@ -1,7 +1,8 @@
-// The paper's Simulation Set 1 and Task 2 claims, run on the bundled scenario files (the same files
+// The paper's Simulation Set 1 claims, run on the bundled scenario files (the same files
 // the CLI, the GUI's Examples menu and the benchmarks use), and the analytic closed-loop check.
 #include "core/scenario.h"
 #include "core/simulation.h"
+#include "paper_runs.h"
 
 #include <QtTest>
 #include <algorithm>
@@ -12,26 +13,14 @@ using namespace rheo;
 
 namespace {
 
-Scenario bundled(const QString& name) {
-  return loadScenario((QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
-}
-
-// First time the RMS error stays below the threshold from then on, s (infinity if never).
-double settlingTime(const Recording& r, double threshold) {
-  double t = std::numeric_limits<double>::infinity();
-  for (auto it = r.samples.rbegin(); it != r.samples.rend(); ++it) {
-    if (it->rmsError >= threshold) break;
-    t = it->t;
-  }
-  return t;
-}
+using paper_runs::bundled;
+using paper_runs::settlingTime;
+using paper_runs::status;
 
 const Sample& sampleAt(const Recording& r, double t) {
   return *std::min_element(r.samples.begin(), r.samples.end(),
                            [t](const Sample& a, const Sample& b) { return std::abs(a.t - t) < std::abs(b.t - t); });
 }
-
-QString status(RunStatus s) { return QString::fromStdString(toString(s)); }
 
 double totalForce(const Sample& s) {
   double f = 0.0;

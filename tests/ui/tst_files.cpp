@@ -3,6 +3,9 @@
 // lists every bundled scenario.
 #include "core/scenario.h"
 #include "ui/main_window.h"
+#include "ui/plots_panel.h"
+#include "ui/simulation_controller.h"
+#include "ui/time_series_plot.h"
 #include "ui/recent_files.h"
 #include "ui/scenario_document.h"
 #include "ui/scenario_locator.h"
@@ -14,6 +17,9 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QDockWidget>
+#include <QSettings>
+#include <QSlider>
 #include <QTemporaryDir>
 #include <QTimer>
 #include <QtTest>
@@ -173,6 +179,30 @@ private slots:
     seen = false;
     w.newDocument();
     QVERIFY(!seen);
+  }
+
+  void windowLayoutAndChoicesPersist() {
+    {
+      MainWindow w;
+      w.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&w));
+      w.resize(1234, 777);
+      w.findChild<QDockWidget*>(QStringLiteral("historyDock"))->show();
+      w.findChild<QSlider*>(QStringLiteral("speedSlider"))->setValue(40);  // 1x
+      w.plots()->setRmsLogarithmic(true);
+      QCoreApplication::processEvents();
+      w.saveSettings();
+    }
+    MainWindow again;
+    again.restoreSettings();
+    again.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&again));
+    QCOMPARE(again.size(), QSize(1234, 777));
+    QVERIFY(again.findChild<QDockWidget*>(QStringLiteral("historyDock"))->isVisible());
+    QCOMPARE(again.findChild<QSlider*>(QStringLiteral("speedSlider"))->value(), 40);
+    QCOMPARE(again.controller()->speed(), 1.0);
+    QVERIFY(again.plots()->rmsPlot()->isLogarithmic());
+    QSettings().clear();
   }
 
   void defaultScenarioIsTheBundledOne() {
