@@ -234,7 +234,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
   const double* sh = y + 4 * N_ + NE_;
   const int vo = 2 * N_, so = 4 * N_, oo = 4 * N_ + NE_;
   std::vector<Eigen::Triplet<double, std::int64_t>> t;
-  t.reserve(static_cast<size_t>(2 * N_ + 50 * NE_ + 20 * NO_));
+  t.reserve(static_cast<size_t>(3 * N_) + 50 * static_cast<size_t>(NE_) + 20 * static_cast<size_t>(NO_));
   auto block = [&t](int row, int col, const Mat2& B) {
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) t.emplace_back(row + a, col + b, B(a, b));

@@ -16,7 +16,7 @@ double smoothRamp(double u);
 
 class GripperSchedule {
 public:
-  explicit GripperSchedule(const GripperSpec& spec);
+  explicit GripperSchedule(const GripperSpec& g);
 
   GripPhase phase(double t) const;
   /// Start time of a phase, s (Rest: the end of open).

@@ -27,6 +27,8 @@ double wrapUnit(double sigma) {
 /// component keeps its full relative accuracy (cos(2 pi * 0.25) is 0, not 6e-17), which the
 /// superellipse's |cos|^n needs next to its cusps.
 Vec2 unitCircle(double sigma) {
+  // A non-finite sigma has no point: NaN, not the undefined float-to-int cast below.
+  if (!std::isfinite(sigma)) return Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   const double quarters = std::round(4.0 * sigma);
   const double rest = sigma - 0.25 * quarters;  // exact, |rest| <= 1/8
   const double c = std::cos(kTwoPi * rest), s = std::sin(kTwoPi * rest);
@@ -167,7 +169,7 @@ std::vector<double> panelEdges(const ClosedCurve& curve, int minPanels) {
   for (int i = 0; i < intervals; ++i) {
     const double lo = knots[static_cast<std::size_t>(i)];
     const double hi = knots[static_cast<std::size_t>(i) + 1];
-    for (int j = 0; j < perInterval; ++j) edges.push_back(lo + (hi - lo) * j / perInterval);
+    for (int j = 0; j < perInterval; ++j) edges.push_back(lo + (hi - lo) * static_cast<double>(j) / perInterval);
   }
   edges.push_back(1.0);
   return edges;
@@ -747,7 +749,7 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
 double polygonArea(const std::vector<Vec2>& polygon) {
   const std::size_t n = polygon.size();
   if (n < 3) return 0.0;
-  const Vec2 ref = polygon.front();  // about the first vertex: no cancellation far from the origin
+  const Vec2& ref = polygon.front();  // about the first vertex: no cancellation far from the origin
   double twice = 0.0;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const Vec2 p = polygon[i] - ref, q = polygon[i + 1] - ref;

@@ -191,6 +191,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
                                                std::to_string(positions.size()) + " actuators");
 
   std::vector<Vec2> initialPoints;
+  initialPoints.reserve(positions.size());
   for (int b : positions) initialPoints.push_back(mesh_.nodes[mesh_.boundary[b]]);
   const PlanResult plan = planTargets(initialPoints, *desired, scenario_.planner);
 

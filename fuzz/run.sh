@@ -67,15 +67,21 @@ known_signatures="$build/fuzz/known-signatures.txt"
 : >"$known_signatures"
 
 # --- Replay the kept crashing inputs --------------------------------------------------------------------
+# Strict mode replays the default mode's inputs too: what fails there fails in strict mode as well.
+replay_dirs=("$regressions")
+[ "$regressions" != "$here/regressions" ] && replay_dirs=("$here/regressions" "$regressions")
 for t in "${targets[@]}"; do
-  [ -d "$regressions/$t" ] || continue
-  for input in "$regressions/$t"/*; do
+  inputs=()
+  for d in "${replay_dirs[@]}"; do
+    [ -d "$d/$t" ] && inputs+=("$d/$t"/*)
+  done
+  for input in "${inputs[@]}"; do
     [ -f "$input" ] || continue
     log="$build/fuzz/replay.log"
     if "$build/fuzz/$t" "${fuzz_limits[@]}" "$input" >"$log" 2>&1; then
-      echo "replay $t $(basename "$input"): passes"
+      echo "replay $t ${input#"$here"/}: passes"
     else
-      echo "replay $t $(basename "$input"): STILL FAILS"
+      echo "replay $t ${input#"$here"/}: STILL FAILS"
       grep -m 3 -E 'BUG|runtime error|ERROR: (Address|Leak|libFuzzer)' "$log" | sed 's/^/    /'
       echo "$t $(signature "$log")" >>"$known_signatures"
       failures=$((failures + 1))
@@ -114,12 +120,13 @@ if [ "$seconds" -gt 0 ]; then
       echo "$sig" >>"$known_signatures"
       mkdir -p "$regressions/$t"
       cp "$a" "$regressions/$t/"
-      echo "  NEW $(basename "$a") -> fuzz/regressions/$t/$(basename "$a")"
+      echo "  NEW $(basename "$a") -> ${regressions#"$source_dir"/}/$t/$(basename "$a")"
       grep -m 3 -E 'BUG|runtime error|ERROR: (Address|Leak|libFuzzer)' "$log" | sed 's/^/      /'
       new=$((new + 1))
     done
     found=$(find "$artifacts" -type f ! -name '*.replay.log' | wc -l)
-    if [ "$rc" -ne 0 ]; then
+    # With failing inputs, a non-zero exit is theirs (a crash in the last job as time ran out).
+    if [ "$rc" -ne 0 ] && [ "$found" -eq 0 ]; then
       tail -n 20 "$build/fuzz/$t.log"
       echo "  $t: the fuzzer itself failed (exit $rc), log: $build/fuzz/$t.log"
       failures=$((failures + 1))

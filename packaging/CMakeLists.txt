@@ -16,24 +16,30 @@ set(RHEOSHAPE_MAINTAINER "RheoShape maintainers <maintainers@users.noreply.h-see
 
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios/ DESTINATION share/rheoshape/scenarios)
 
-# --- Desktop integration ---------------------------------------------------------------------------------
-install(FILES ${RHEOSHAPE_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
-install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/rheoshape.svg
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps RENAME ${RHEOSHAPE_APP_ID}.svg)
-# The MIME type application/x-rheoshape-scenario: by file name (*.rheoshape.json) and, for any other JSON
-# file, by its "format": "rheoshape-scenario" member. dpkg triggers of shared-mime-info and
-# desktop-file-utils rebuild their caches, so the package needs no maintainer scripts.
-install(FILES ${RHEOSHAPE_APP_ID}.mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages
-        RENAME ${RHEOSHAPE_APP_ID}.xml)
-configure_file(${RHEOSHAPE_APP_ID}.metainfo.xml.in ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml
-               @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+# --- Desktop integration (only with the application: a CLI-only package gets none of it) ---------------
+if(RHEOSHAPE_GUI)
+  install(FILES ${RHEOSHAPE_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES ${CMAKE_SOURCE_DIR}/resources/icons/rheoshape.svg
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps RENAME ${RHEOSHAPE_APP_ID}.svg)
+  # The MIME type application/x-rheoshape-scenario: by file name (*.rheoshape.json) and, for any other JSON
+  # file, by its "format": "rheoshape-scenario" member. dpkg triggers of shared-mime-info and
+  # desktop-file-utils rebuild their caches, so the package needs no maintainer scripts.
+  install(FILES ${RHEOSHAPE_APP_ID}.mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages
+          RENAME ${RHEOSHAPE_APP_ID}.xml)
+  configure_file(${RHEOSHAPE_APP_ID}.metainfo.xml.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${RHEOSHAPE_APP_ID}.metainfo.xml
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+endif()
 
 # --- Man pages: roff sources with the version filled in, gzipped as Debian policy wants ------------------
 find_program(RHEOSHAPE_GZIP gzip REQUIRED)
 set(rheoshape_man_pages)
-foreach(page rheoshape.1 rheoshape-cli.1)
+set(rheoshape_man_sources rheoshape-cli.1)
+if(RHEOSHAPE_GUI)
+  list(APPEND rheoshape_man_sources rheoshape.1)
+endif()
+foreach(page IN LISTS rheoshape_man_sources)
   configure_file(${page}.in ${CMAKE_CURRENT_BINARY_DIR}/${page} @ONLY)
   # -n leaves the name and time stamp out of the header, so the package is reproducible.
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${page}.gz
@@ -64,7 +70,8 @@ set(rheo_yy ${rheo_y})
 if(rheo_m LESS 3)
   math(EXPR rheo_yy "${rheo_y} - 1")
 endif()
-math(EXPR rheo_dow "(${rheo_yy} + ${rheo_yy} / 4 - ${rheo_yy} / 100 + ${rheo_yy} / 400 + ${rheo_t} + ${rheo_d}) % 7")
+math(EXPR rheo_dow
+     "(${rheo_yy} + ${rheo_yy} / 4 - ${rheo_yy} / 100 + ${rheo_yy} / 400 + ${rheo_t} + ${rheo_d}) % 7")
 list(GET rheo_day_names ${rheo_dow} rheo_day)
 set(RHEOSHAPE_CHANGELOG_DATE "${rheo_day}, ${rheo_d} ${rheo_month} ${rheo_y} 00:00:00 +0000")
 configure_file(changelog.in ${CMAKE_CURRENT_BINARY_DIR}/changelog @ONLY)
@@ -76,7 +83,8 @@ add_custom_target(rheoshape_changelog ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/ch
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rheoshape)
 # The licence is the project's decision, not the packaging's: the copyright file is the LICENSE file.
 if(EXISTS ${CMAKE_SOURCE_DIR}/LICENSE)
-  install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rheoshape RENAME copyright)
+  install(FILES ${CMAKE_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/rheoshape
+          RENAME copyright)
 else()
   message(STATUS "No LICENSE file: the package will have no copyright file (Debian policy 12.5 wants one)")
 endif()
@@ -107,9 +115,11 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # run time it cannot see: Qt's platform plugins, and the fonts without which text renders as empty boxes
 # (shared/notes/toolchain.md, pitfalls 6 and 10). CPack appends the detected list to these.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, fonts-dejavu-core")
-# Only what makes the desktop integration take effect (their dpkg triggers update the caches).
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "shared-mime-info, desktop-file-utils, hicolor-icon-theme")
+if(RHEOSHAPE_GUI)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "qt6-qpa-plugins, fonts-dejavu-core")
+  # Only what makes the desktop integration take effect (their dpkg triggers update the caches).
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "shared-mime-info, desktop-file-utils, hicolor-icon-theme")
+endif()
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 # `make package_source` must never sweep build trees or the repository's history into a tarball.
 set(CPACK_SOURCE_GENERATOR TXZ)

@@ -128,10 +128,10 @@ if command -v appstreamcli >/dev/null; then
 else
   skip "appstreamcli not installed (apt-get install appstream)"
 fi
-check "the .desktop entry opens files with 'rheoshape %f'" \
-  grep -qx 'Exec=rheoshape %f' "$unpacked/usr/share/applications/org.rheoshape.RheoShape.desktop"
+desktop_entry="$unpacked/usr/share/applications/org.rheoshape.RheoShape.desktop"
+check "the .desktop entry opens files with 'rheoshape %f'" grep -qx 'Exec=rheoshape %f' "$desktop_entry"
 check "the .desktop entry declares the scenario MIME type" \
-  grep -qx 'MimeType=application/x-rheoshape-scenario;' "$unpacked/usr/share/applications/org.rheoshape.RheoShape.desktop"
+  grep -qx 'MimeType=application/x-rheoshape-scenario;' "$desktop_entry"
 if command -v xmllint >/dev/null; then
   check "the MIME definition and the icon are well-formed XML" xmllint --noout \
     "$unpacked/usr/share/mime/packages/org.rheoshape.RheoShape.xml" \
@@ -254,7 +254,8 @@ check_results() {
     has_columns "$dir/timeseries.csv" "t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m"
   check "$what: forces.csv starts with the documented columns" \
     has_columns "$dir/forces.csv" "t_s,contact,angle_deg,fx_N,fy_N,f_N"
-  check "$what: shapes.csv starts with the documented columns" has_columns "$dir/shapes.csv" "kind,index,x_m,y_m"
+  check "$what: shapes.csv starts with the documented columns" \
+    has_columns "$dir/shapes.csv" "kind,index,x_m,y_m"
   check "$what: summary.json says status ok" grep -Eq '"status" *: *"ok"' "$dir/summary.json"
   # The run went to 1 s and not beyond: its last sample lies in [0.9, 1] s.
   local last

@@ -134,7 +134,8 @@ void ActuatorPanel::setScenario(const Scenario& scenario, const PlanPreview& pre
   scenario_ = scenario;
   const ActuatorSpec& a = scenario.actuators;
   const QSignalBlocker b0(count_), b1(firstAngle_), b2(baseRadius_), b3(elbow_), b4(l1_), b5(l2_);
-  count_->setMaximum(std::max(1, static_cast<int>(preview.mesh.boundary.size())));
+  // The boundary bounds the count; without a mesh (a broken shape) keep the box's own limit.
+  if (!preview.mesh.boundary.empty()) count_->setMaximum(static_cast<int>(preview.mesh.boundary.size()));
   count_->setValue(a.nodes.empty() ? a.count : static_cast<int>(a.nodes.size()));
   firstAngle_->setValue(a.firstAngleDeg);
   baseRadius_->setValue(a.baseRadius / kMm);

@@ -328,8 +328,9 @@ void MainWindow::rebuildSceneContent() {
     content.fingerSlip.push_back(f.slip);
   }
   scene_->setContent(std::move(content));
-  // The live state, when the run of this scenario has already moved on.
-  if (controller_->time() > 0.0 && !replay_->currentFrame()) showState();
+  // The moving parts: the replayed frame, or the run's latest state (the rest state before it runs).
+  if (const auto frame = replay_->currentFrame()) showFrame(*frame);
+  else showState();
 }
 
 QString MainWindow::runLabel() const {

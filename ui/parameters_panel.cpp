@@ -117,6 +117,9 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
   addQuantity(control, QStringLiteral("tensionUncertainty"), tr("Tension uncertainty"), {}, 0.0, 1e6, 0.1,
               tr("Relative bound on each element's tension error"),
               [](Scenario& s) -> double& { return s.controller.robust.tensionUncertainty; });
+  addQuantity(control, QStringLiteral("disturbanceFloor"), tr("Disturbance floor"), QStringLiteral("m/s\u00b2"), 0.0,
+              1e9, 0.1, tr("The part of the disturbance bound that never decays (the plant drifts from the model)"),
+              [](Scenario& s) -> double& { return s.controller.robust.disturbanceFloor; });
 
   // Mesh.
   QFormLayout* mesh = group(tr("Mesh"));
@@ -225,6 +228,31 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
               [](Scenario& s) -> double& { return s.gripper.placePosition.y(); });
   addQuantity(gripper, QStringLiteral("gripDuration"), tr("Transport duration"), QStringLiteral("s"), 0.0, 1e6, 1.0,
               {}, [](Scenario& s) -> double& { return s.gripper.duration; });
+  addQuantity(gripper, QStringLiteral("openRadius"), tr("Open radius"), QStringLiteral("m"), 0.0, 10.0, 0.005,
+              tr("Fingertip centre to hand centre when the hand is open"),
+              [](Scenario& s) -> double& { return s.gripper.openRadius; });
+  const std::pair<const char*, double GripperSpec::*> phases[] = {
+      {"approach", &GripperSpec::approachTime}, {"close", &GripperSpec::closeTime},
+      {"squeeze", &GripperSpec::squeezeTime},   {"lift", &GripperSpec::liftTime},
+      {"carry", &GripperSpec::carryTime},       {"lower", &GripperSpec::lowerTime},
+      {"open", &GripperSpec::openTime}};
+  for (const auto& [name, member] : phases) {
+    const QString phase = QString::fromLatin1(name);
+    addQuantity(gripper, phase + QStringLiteral("Time"), tr("Phase: %1").arg(phase), QStringLiteral("s"), 0.0, 1e6, 0.1,
+                tr("Duration of the %1 phase").arg(phase),
+                [m = member](Scenario& s) -> double& { return s.gripper.*m; });
+  }
+  addQuantity(gripper, QStringLiteral("shapeKp"), tr("Shape servo gain"), QStringLiteral("N/m"), 0.0, 1e9, 100.0,
+              tr("On the contact point error, with shape control on"),
+              [](Scenario& s) -> double& { return s.gripper.shapeKp; });
+  addQuantity(gripper, QStringLiteral("shapeKd"), tr("Shape servo damping"), QStringLiteral("N s/m"), 0.0, 1e9, 10.0,
+              {}, [](Scenario& s) -> double& { return s.gripper.shapeKd; });
+  addQuantity(gripper, QStringLiteral("stickStiffness"), tr("Stick stiffness"), QStringLiteral("N/m"), 0.0, 1e9, 100.0,
+              tr("Tangential stiffness of a sticking fingertip"),
+              [](Scenario& s) -> double& { return s.gripper.stickStiffness; });
+  addQuantity(gripper, QStringLiteral("macroStep"), tr("Co-simulation step"), QStringLiteral("s"), 1e-9, 1.0, 0.0,
+              tr("Between the contact geometry and the dough"),
+              [](Scenario& s) -> double& { return s.gripper.macroStep; }, 2.0);
 
   layout->addStretch(1);
   auto* scroll = new QScrollArea(this);

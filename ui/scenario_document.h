@@ -21,8 +21,9 @@ public:
   const PlanPreview& preview() const { return preview_; }
   QUndoStack* undoStack() { return &undoStack_; }
 
-  /// Replaces the scenario by `next` as one undoable step. Consecutive edits with the same
-  /// mergeId (>= 0) collapse into one step: a drag, or a spin box stepped with its arrows.
+  /// Replaces the scenario by `next` as one undoable step (none when nothing changes). Consecutive
+  /// edits with the same mergeId (>= 0) collapse into one step: a drag, or a spin box stepped with
+  /// its arrows.
   void edit(const Scenario& next, const QString& description, int mergeId = -1);
   /// A fresh document (new, open, example): clears the history and marks it clean.
   void reset(const Scenario& scenario, const QString& fileName);
