@@ -165,7 +165,7 @@ std::vector<double> panelEdges(const ClosedCurve& curve, int minPanels) {
   const int intervals = static_cast<int>(knots.size()) - 1;
   const int perInterval = std::max(1, (minPanels + intervals - 1) / intervals);
   std::vector<double> edges;
-  edges.reserve(static_cast<std::size_t>(intervals * perInterval + 1));
+  edges.reserve(static_cast<std::size_t>(intervals) * static_cast<std::size_t>(perInterval) + 1);
   for (int i = 0; i < intervals; ++i) {
     const double lo = knots[static_cast<std::size_t>(i)];
     const double hi = knots[static_cast<std::size_t>(i) + 1];
