@@ -107,7 +107,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resize(1600, 1000);
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+  // The children die after this body: their last signals must not reach a half-destroyed window.
+  QObject::disconnect(document_, nullptr, this, nullptr);
+  QObject::disconnect(controller_, nullptr, this, nullptr);
+}
 
 QMessageBox* MainWindow::errorBox() const { return errorBox_.data(); }
 

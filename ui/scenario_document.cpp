@@ -8,6 +8,11 @@ ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent), preview_(
   connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit dirtyChanged(!clean); });
 }
 
+ScenarioDocument::~ScenarioDocument() {
+  // ~QUndoStack emits cleanChanged; nobody may hear it from a document being destroyed.
+  QObject::disconnect(&undoStack_, nullptr, this, nullptr);
+}
+
 void ScenarioDocument::edit(const Scenario& next, const QString& description, int mergeId) {
   // An "edit" that changes nothing (a kind chosen again, a drag that snapped back) is no step.
   if (scenarioToJson(next) == scenarioToJson(scenario_)) return;

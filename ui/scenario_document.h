@@ -16,6 +16,7 @@ class ScenarioDocument : public QObject {
 
 public:
   explicit ScenarioDocument(QObject* parent = nullptr);
+  ~ScenarioDocument() override;
 
   const Scenario& scenario() const { return scenario_; }
   const PlanPreview& preview() const { return preview_; }
