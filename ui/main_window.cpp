@@ -7,6 +7,7 @@
 #include "ui/plots_panel.h"
 #include "ui/recent_files.h"
 #include "ui/replay_bar.h"
+#include "ui/run_series.h"
 #include "ui/run_controls.h"
 #include "ui/scenario_document.h"
 #include "ui/scenario_edits.h"
@@ -247,9 +248,14 @@ void MainWindow::wire() {
                            : plot == plots_->forcesPlot() ? QStringLiteral("forces")
                                                           : QStringLiteral("area"));
   });
-  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()})
+  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()}) {
     connect(plot, &TimeSeriesPlot::hoverReadoutChanged, this,
             [this](const QString& text) { statusBar()->showMessage(text, 4000); });
+    connect(plot, &TimeSeriesPlot::timeClicked, this, [this](double t) {
+      if (controller_->isRunning()) return;  // the replay is for a run that is not advancing
+      replay_->showFrame(frameNearestTime(controller_->recording().frames, t));
+    });
+  }
 
   // The run.
   connect(runControls_->resetAction(), &QAction::triggered, this, [this] {

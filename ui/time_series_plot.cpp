@@ -390,6 +390,12 @@ void TimeSeriesPlot::mousePressEvent(QMouseEvent* event) {
     event->accept();  // the context menu, not QChartView's zoom-out
     return;
   }
+  if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
+    const QPointF at = chart()->mapFromScene(mapToScene(event->position().toPoint()));
+    if (chart()->plotArea().contains(at)) emit timeClicked(chart()->mapToValue(at, anchor_).x());
+    event->accept();
+    return;
+  }
   QChartView::mousePressEvent(event);
 }
 
@@ -421,7 +427,7 @@ void TimeSeriesPlot::mouseReleaseEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  if (event->button() == Qt::RightButton) {
+  if (event->button() == Qt::RightButton || (event->modifiers() & Qt::ControlModifier)) {
     event->accept();
     return;
   }

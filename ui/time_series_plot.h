@@ -2,7 +2,7 @@
 // A live time-series plot (Qt Charts): the current run's traces, earlier runs kept as overlaid,
 // dashed traces, a linear or logarithmic y axis, rubber-band zoom (left drag), pan (middle or
 // Shift+left drag), wheel zoom about the cursor, autoscale (double-click, A key, context menu), a
-// hover read-out and a cursor line that follows the replay. Each trace keeps its full data; what
+// hover read-out, a cursor line that follows the replay and Ctrl+click to seek the replay. Each trace keeps its full data; what
 // is displayed is decimated to the plot's width (series_decimation.h), exports use the full data.
 #include <QChartView>
 #include <QLineSeries>
@@ -68,6 +68,8 @@ public:
 
 signals:
   void hoverReadoutChanged(const QString& text);
+  /// Ctrl+click in the plot area at time t (s): the window seeks the replay there.
+  void timeClicked(double t);
   void exportRequested(rheo::ui::TimeSeriesPlot* plot);
   void logarithmicChanged(bool on);
 

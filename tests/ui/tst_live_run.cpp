@@ -99,6 +99,18 @@ private slots:
     QCOMPARE(w.sceneView()->content().nodes[7], Vec2(frame.nodes[14], frame.nodes[15]));
     QCOMPARE(w.plots()->rmsPlot()->cursorTime().value_or(-1.0), frame.t);
     QCOMPARE(frame.t, 0.5);
+    // Ctrl+click in a plot seeks the replay to that time: the middle of the 0..2 s axis is 1 s.
+    {
+      TimeSeriesPlot* plot = w.plots()->rmsPlot();
+      plot->autoscale();
+      const QPoint middle = plot->mapFromScene(plot->chart()->mapToScene(plot->chart()->plotArea().center()));
+      QTest::mouseClick(plot->viewport(), Qt::LeftButton, Qt::ControlModifier, middle);
+      const int seeked = w.replayBar()->currentFrame().value_or(-1);
+      QVERIFY(seeked >= 0);
+      QVERIFY2(std::abs(frames[static_cast<std::size_t>(seeked)].t - 1.0) <= 0.025 + 1e-9,
+               qPrintable(QString::number(frames[static_cast<std::size_t>(seeked)].t)));
+      QCOMPARE(plot->cursorTime().value_or(-1.0), frames[static_cast<std::size_t>(seeked)].t);
+    }
 
     // The log axis: the RMS error spans several decades.
     auto* log = w.findChild<QCheckBox*>(QStringLiteral("rmsLogBox"));

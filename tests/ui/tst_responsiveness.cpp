@@ -40,6 +40,13 @@ private slots:
     QTRY_VERIFY(!controller->isLoading());
     QVERIFY2(controller->state() == SimulationController::State::Ready, qPrintable(controller->message()));
 
+    // 25x real time: the 200 s run lasts at least 8 s of wall time however fast the engine gets,
+    // so the events below all land while it is going. (Set with the slider, like a user.)
+    QSlider* speed = w.findChild<QSlider*>(QStringLiteral("speedSlider"));
+    speed->setFocus();
+    QTest::keyClick(speed, Qt::Key_Home);
+    for (int i = 0; i < 68; ++i) QTest::keyClick(speed, Qt::Key_Right);
+    QVERIFY(std::abs(controller->speed() - 25.1) < 0.1);  // 10^((68 - 40) / 20)
     QTest::keyClick(&w, Qt::Key_F5);
     QTRY_VERIFY(controller->time() > 0.0);
     const auto stillRunning = [&] {
@@ -74,19 +81,7 @@ private slots:
     QVERIFY(stillRunning());
     ++handled;
 
-    // 4. Keys on the speed slider change the speed of the running simulation.
-    QSlider* speed = w.findChild<QSlider*>(QStringLiteral("speedSlider"));
-    const int position = speed->value();
-    speed->setFocus();
-    QTest::keyClick(speed, Qt::Key_PageDown);
-    QVERIFY(speed->value() < position);
-    QVERIFY(controller->speed() > 0.0);  // no longer "fastest"
-    QTest::keyClick(speed, Qt::Key_End);
-    QCOMPARE(controller->speed(), 0.0);
-    QVERIFY(stillRunning());
-    ++handled;
-
-    // 5. A click on an actuator adds its force trace, live.
+    // 4. A click on an actuator adds its force trace, live.
     const int traces = w.plots()->forcesPlot()->traceKeys().size();
     const Contact c = doc->preview().contacts[18];
     const QPoint at = scene->widgetPosition(scene->content().nodes[static_cast<std::size_t>(c.node)]).toPoint();
@@ -95,7 +90,7 @@ private slots:
     QVERIFY(stillRunning());
     ++handled;
 
-    // 6. Hovering over a plot shows a read-out.
+    // 5. Hovering over a plot shows a read-out.
     TimeSeriesPlot* rms = w.plots()->rmsPlot();
     QSignalSpy readout(rms, &TimeSeriesPlot::hoverReadoutChanged);
     const QPoint inside = rms->mapFromScene(rms->chart()->mapToScene(rms->chart()->plotArea().center()));
@@ -106,6 +101,17 @@ private slots:
     QVERIFY(readout.last().first().toString().startsWith(QStringLiteral("t = ")));
     QVERIFY(stillRunning());
     ++handled;
+
+    // 6. Keys on the speed slider change the speed of the running simulation.
+    const int position = speed->value();
+    const double before = controller->speed();
+    speed->setFocus();
+    QTest::keyClick(speed, Qt::Key_PageDown);
+    QVERIFY(speed->value() < position);
+    QVERIFY(controller->speed() < before);
+    QVERIFY(stillRunning());
+    ++handled;
+
 
     // The run went on meanwhile, and the plots kept filling.
     QTRY_VERIFY(controller->time() > t);
