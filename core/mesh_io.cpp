@@ -2,6 +2,7 @@
 // boundary counter-clockwise (docs/scenario-format.md, "Mesh files"). A mesh read here is checked
 // for everything the simulation relies on without re-checking: indices in range, every element
 // once and of non-zero length, every node in some element, a simple counter-clockwise boundary.
+#include "core/json_messages.h"
 #include "core/mesh.h"
 
 #include <Eigen/Geometry>
@@ -41,14 +42,6 @@ std::string describe(const Json& v) {
   return v.dump();
 }
 
-std::string printable(const char* what) {
-  std::string text = what;
-  if (const auto end = text.find("] "); text.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
-    text.erase(0, end + 2);
-  for (char& c : text)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) c = '?';
-  return text;
-}
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -116,9 +109,9 @@ Mesh parseMeshJson(const std::string& jsonText) {
       return true;
     });
   } catch (const nlohmann::json::parse_error& e) {
-    fail("", "not JSON: " + printable(e.what()) + " (byte " + std::to_string(e.byte) + ")");
+    fail("", "not JSON: " + cleanJsonParserMessage(e.what()) + " (byte " + std::to_string(e.byte) + ")");
   } catch (const nlohmann::json::exception& e) {
-    fail("", "not JSON: " + printable(e.what()) + "; numbers must be finite");
+    fail("", "not JSON: " + cleanJsonParserMessage(e.what()) + "; numbers must be finite");
   }
   if (!doc.is_object()) fail("", "expected a JSON object {\"nodes\", \"elements\", \"boundary\"}, got " + describe(doc));
   for (const auto& [key, value] : doc.items())

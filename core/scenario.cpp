@@ -4,6 +4,7 @@
 // and key names (so every message can name the exact JSON path), the second checks the values of
 // the finished struct against the documented limits. Keeping the limits in one place, on the
 // struct, keeps them in step with the format document.
+#include "core/json_messages.h"
 #include "core/scenario.h"
 
 #include "core/mesh.h"
@@ -193,16 +194,6 @@ private:
   std::vector<Frame> frames_;
 };
 
-// nlohmann's messages start with "[json.exception.parse_error.101] " and quote what was last read,
-// raw: keep the useful part and make it printable ASCII.
-std::string cleanParserMessage(const char* what) {
-  std::string text = what;
-  if (const auto end = text.find("] "); text.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
-    text.erase(0, end + 2);
-  for (char& c : text)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) c = '?';
-  return text;
-}
 
 Json parseDocument(const std::string& text) {
   if (text.size() > kMaxScenarioBytes)
@@ -216,7 +207,7 @@ Json parseDocument(const std::string& text) {
     });
   } catch (const nlohmann::json::parse_error& e) {
     const std::string where = tracker.path();
-    const std::string message = cleanParserMessage(e.what());
+    const std::string message = cleanJsonParserMessage(e.what());
     // The usual culprits: NaN, Infinity, 'single quotes' or bare words where a value goes.
     const std::string hint = message.find("invalid literal") != std::string::npos
                                  ? "; JSON values are numbers, \"strings\", true, false, null, arrays and objects (no NaN or Infinity)"
@@ -225,9 +216,9 @@ Json parseDocument(const std::string& text) {
     fail("", "not JSON: " + message + " (byte " + std::to_string(e.byte) + ")" + (near.empty() ? "" : ", near " + near) + hint);
   } catch (const nlohmann::json::out_of_range& e) {
     // The lexer refuses numbers beyond the double range (1e999 would be inf).
-    fail(tracker.path(), "number out of range: " + cleanParserMessage(e.what()) + "; numbers must be finite");
+    fail(tracker.path(), "number out of range: " + cleanJsonParserMessage(e.what()) + "; numbers must be finite");
   } catch (const nlohmann::json::exception& e) {
-    fail(tracker.path(), "not JSON: " + cleanParserMessage(e.what()));
+    fail(tracker.path(), "not JSON: " + cleanJsonParserMessage(e.what()));
   }
 }
 
