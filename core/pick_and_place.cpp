@@ -70,6 +70,17 @@ struct PickAndPlaceEngine::Finger {
   Vec2 forceOnObject = Vec2::Zero();  // N
   double normal = 0.0, tangential = 0.0;
   bool slip = false;
+
+  /// What a sample and a snapshot record of this finger.
+  FingerSample sample() const {
+    FingerSample fs;
+    fs.position = centre;
+    fs.force = forceOnObject;
+    fs.normal = normal;
+    fs.tangential = tangential;
+    fs.slip = slip;
+    return fs;
+  }
 };
 
 struct PickAndPlaceEngine::Dough {
@@ -522,13 +533,7 @@ void PickAndPlaceEngine::record(bool frameToo) {
   s.areaError = std::abs(s.area - restArea_);
   for (const Finger& f : fingers_) {
     s.contactForce.push_back(f.forceOnObject);
-    FingerSample fs;
-    fs.position = f.centre;
-    fs.force = f.forceOnObject;
-    fs.normal = f.normal;
-    fs.tangential = f.tangential;
-    fs.slip = f.slip;
-    s.fingers.push_back(fs);
+    s.fingers.push_back(f.sample());
   }
   recording_.samples.push_back(std::move(s));
   if (!frameToo) return;
@@ -586,13 +591,7 @@ Snapshot PickAndPlaceEngine::snapshot() const {
   s.tension = dough_->dynamics->tensions(y.data());
   for (const Finger& f : fingers_) {
     s.contactForce.push_back(f.forceOnObject);
-    FingerSample fs;
-    fs.position = f.centre;
-    fs.force = f.forceOnObject;
-    fs.normal = f.normal;
-    fs.tangential = f.tangential;
-    fs.slip = f.slip;
-    s.fingers.push_back(fs);
+    s.fingers.push_back(f.sample());
   }
   return s;
 }
