@@ -248,6 +248,15 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     t.emplace_back(row, col + 1, r.y());
   };
 
+  // The row of one internal state (plant s or observer s_hat) of the element between i and j.
+  auto stretchRow = [&](int row, int i, int j, const ElementJacobian& je) {
+    rowVec(row, 2 * i, -je.dS_dd);
+    rowVec(row, 2 * j, je.dS_dd);
+    rowVec(row, vo + 2 * i, -je.dS_dw);
+    rowVec(row, vo + 2 * j, je.dS_dw);
+    t.emplace_back(row, row, je.dS_ds);
+  };
+
   for (int n = 0; n < 2 * N_; ++n) t.emplace_back(n, vo + n, 1.0);  // xdot = v
   // A stored (possibly zero) diagonal everywhere: CVODE forms I - gamma J in place, and a diagonal
   // missing from the pattern sends SUNMatScaleAddI_Sparse down a slow reallocating path every setup.
@@ -258,11 +267,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     const auto [i, j] = m_.mesh.elements[e];
     const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
     const ElementJacobian je = elementJacobian(m_.plant, k, s[e]);
-    rowVec(so + e, 2 * i, -je.dS_dd);
-    rowVec(so + e, 2 * j, je.dS_dd);
-    rowVec(so + e, vo + 2 * i, -je.dS_dw);
-    rowVec(so + e, vo + 2 * j, je.dS_dw);
-    t.emplace_back(so + e, so + e, je.dS_ds);
+    stretchRow(so + e, i, j, je);
     for (int side = 0; side < 2; ++side) {
       const int n = side == 0 ? i : j;
       if (heldOfNode_[n] >= 0) continue;  // held nodes' rows are written below
@@ -280,11 +285,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     const auto [i, j] = m_.mesh.elements[e];
     const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
     const ElementJacobian je = elementJacobian(m_.model, k, sh[o]);
-    rowVec(oo + o, 2 * i, -je.dS_dd);
-    rowVec(oo + o, 2 * j, je.dS_dd);
-    rowVec(oo + o, vo + 2 * i, -je.dS_dw);
-    rowVec(oo + o, vo + 2 * j, je.dS_dw);
-    t.emplace_back(oo + o, oo + o, je.dS_ds);
+    stretchRow(oo + o, i, j, je);
   }
 
   // Held nodes: pdd = G^-1 [(Lambda + m_hat) a_ref + dF], G = Lambda + m (see controller.h). The
