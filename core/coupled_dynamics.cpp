@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -163,6 +164,19 @@ Vec2 CoupledDynamics::heldInternalForce(const double* y, int c) const {
   return force;
 }
 
+std::vector<int> CoupledDynamics::heldInternalForceInputs() const {
+  std::vector<int> inputs;
+  for (const HeldNode& h : m_.held)
+    for (int el : h.elements) {
+      for (int node : m_.mesh.elements[el])
+        for (int offset : {0, 2 * N_}) inputs.insert(inputs.end(), {offset + 2 * node, offset + 2 * node + 1});
+      inputs.push_back(4 * N_ + el);
+    }
+  std::sort(inputs.begin(), inputs.end());
+  inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
+  return inputs;
+}
+
 bool CoupledDynamics::contactReadings(const double* y, std::vector<ContactReading>& readings) const {
   readings.resize(m_.held.size());
   for (size_t c = 0; c < m_.held.size(); ++c) {
@@ -233,8 +247,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
   const double* s = y + 4 * N_;
   const double* sh = y + 4 * N_ + NE_;
   const int vo = 2 * N_, so = 4 * N_, oo = 4 * N_ + NE_;
-  std::vector<Eigen::Triplet<double, std::int64_t>> t;
-  t.reserve(static_cast<size_t>(3 * N_) + 50 * static_cast<size_t>(NE_) + 20 * static_cast<size_t>(NO_));
+  std::vector<Eigen::Triplet<double, std::int64_t>>& t = jacobianEntries_;
+  t.clear();
   auto block = [&t](int row, int col, const Mat2& B) {
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) t.emplace_back(row + a, col + b, B(a, b));
@@ -375,8 +389,23 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       }
     }
   }
-  Jout.resize(size_, size_);
-  Jout.setFromTriplets(t.begin(), t.end());
+  // J still holds this object's pattern when it is the matrix of the previous call (CVODE's copy is).
+  const bool samePattern = Jout.rows() == size_ && Jout.cols() == size_ && Jout.isCompressed() &&
+                           Jout.nonZeros() == jacobianNonZeros_ && jacobianSlot_.size() == t.size();
+  if (!samePattern) {
+    Jout.resize(size_, size_);
+    Jout.setFromTriplets(t.begin(), t.end());
+    jacobianSlot_.resize(t.size());
+    const std::int64_t* outer = Jout.outerIndexPtr();
+    const std::int64_t* inner = Jout.innerIndexPtr();
+    for (size_t k = 0; k < t.size(); ++k)
+      jacobianSlot_[k] = std::lower_bound(inner + outer[t[k].col()], inner + outer[t[k].col() + 1], t[k].row()) - inner;
+    jacobianNonZeros_ = Jout.nonZeros();
+    return 0;
+  }
+  double* values = Jout.valuePtr();
+  std::fill(values, values + Jout.nonZeros(), 0.0);
+  for (size_t k = 0; k < t.size(); ++k) values[jacobianSlot_[k]] += t[k].value();
   return 0;
 }
 

@@ -79,7 +79,11 @@ public:
   bool contactReadings(const double* y, std::vector<ContactReading>& readings) const;
   /// The plant's internal force on the held node of contact c, N.
   Eigen::Vector2d heldInternalForce(const double* y, int c) const;
-  /// df/dy with a fixed sparsity pattern (the same entries every call, zeros included).
+  /// The indices of y that heldInternalForce() reads for any contact (ascending, no repeats): the
+  /// positions and velocities of both ends of each element at a held node, and its internal state.
+  std::vector<int> heldInternalForceInputs() const;
+  /// df/dy with a fixed sparsity pattern (the same entries every call, zeros included). Passing back
+  /// the matrix of the previous call refills its values in place.
   /// The held nodes' rows neglect the slow variation of the arm inertia with q.
   int jacobian(const double* y, SparseMatrix& J) const;
 
@@ -90,10 +94,6 @@ public:
   std::vector<double> tensions(const double* y) const;
 
 private:
-  struct Triplet {
-    std::int64_t row, col;
-    double value;
-  };
   int heldIndexOfNode(int node) const { return heldOfNode_[node]; }
   /// rho of eq. 36 for contact c with the held node at p, pd.
   double rhoBound(const double* y, int c, const Eigen::Matrix2d& lambdaCart, const Eigen::Vector2d& p,
@@ -109,7 +109,11 @@ private:
   std::vector<int> observerOfElement_;  // -1 or index into the observer block
   std::vector<int> observedElement_;    // element of each observer state
   double p12_ = 0.0, p22_ = 0.0;     // B^T P_s weights of the robust loop
-  mutable std::vector<Triplet> triplets_;
+  // jacobian(): its entries in a fixed order, and where each lands in J's values (found on the first
+  // call), so that later calls scatter instead of sorting.
+  mutable std::vector<Eigen::Triplet<double, std::int64_t>> jacobianEntries_;
+  mutable std::vector<std::int64_t> jacobianSlot_;
+  mutable std::int64_t jacobianNonZeros_ = -1;
   mutable std::vector<double> force_;   // scratch: internal force per node (plant)
   mutable int lastFailedContact_ = -1;
 };

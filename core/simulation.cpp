@@ -3,6 +3,7 @@
 #include "core/coupled_dynamics.h"
 #include "core/stiff_integrator.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <cmath>
@@ -41,38 +42,46 @@ std::string armName(int c, const Contact& contact) {
 // the search looks there first: the boundary moves little between samples.
 class BoundaryDistance {
 public:
-  explicit BoundaryDistance(const std::vector<Vec2>& polygon) : polygon_(polygon) {}
+  explicit BoundaryDistance(const std::vector<Vec2>& polygon) {
+    const size_t n = polygon.size();
+    for (size_t s = 0; s < n; ++s) {
+      const Vec2 ab = polygon[(s + 1) % n] - polygon[s];
+      segments_.push_back({polygon[s], ab, 1.0 / std::max(ab.squaredNorm(), 1e-300)});
+    }
+  }
   double meanDistance(const std::vector<Vec2>& points) {
     if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
     double sum = 0.0;
-    for (size_t k = 0; k < points.size(); ++k) sum += distance(points[k], cache_[k]);
+    for (size_t k = 0; k < points.size(); ++k) sum += std::sqrt(squaredDistance(points[k], cache_[k]));
     return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
   }
 
 private:
-  double segmentDistance(const Vec2& p, int s) const {
-    const int n = static_cast<int>(polygon_.size());
-    const Vec2& a = polygon_[(s % n + n) % n];
-    const Vec2& b = polygon_[((s + 1) % n + n) % n];
-    const Vec2 ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-    return (a + t * ab - p).norm();
+  struct Segment {
+    Vec2 a, ab;
+    double inverseLengthSquared;  // 1/m^2
+  };
+  double segmentSquaredDistance(const Vec2& p, int s) const {
+    const Segment& g = segments_[s];
+    const double t = std::clamp((p - g.a).dot(g.ab) * g.inverseLengthSquared, 0.0, 1.0);
+    return (g.a + t * g.ab - p).squaredNorm();
   }
-  double distance(const Vec2& p, int& cached) const {
-    const int n = static_cast<int>(polygon_.size());
+  double squaredDistance(const Vec2& p, int& cached) const {
+    const int n = static_cast<int>(segments_.size());
+    if (n == 0) return 0.0;
     if (cached < 0) {  // first call: full search
       cached = 0;
-      double best = segmentDistance(p, 0);
+      double best = segmentSquaredDistance(p, 0);
       for (int s = 1; s < n; ++s)
-        if (const double d = segmentDistance(p, s); d < best) best = d, cached = s;
+        if (const double d = segmentSquaredDistance(p, s); d < best) best = d, cached = s;
       return best;
     }
     // Later calls: walk downhill from the last closest segment to the nearest local minimum.
-    double best = segmentDistance(p, cached);
-    for (int step : {+1, -1}) {
+    double best = segmentSquaredDistance(p, cached);
+    for (int step : {+1, n - 1}) {
       for (int moved = 0; moved < n; ++moved) {
-        const int next = ((cached + step) % n + n) % n;
-        const double d = segmentDistance(p, next);
+        const int next = cached + step >= n ? cached + step - n : cached + step;
+        const double d = segmentSquaredDistance(p, next);
         if (d >= best) break;
         best = d;
         cached = next;
@@ -80,7 +89,7 @@ private:
     }
     return best;
   }
-  const std::vector<Vec2>& polygon_;
+  std::vector<Segment> segments_;
   std::vector<int> cache_;
 };
 
@@ -95,7 +104,7 @@ public:
   const std::vector<Contact>& contacts() const override { return contacts_; }
   double desiredArea() const override { return desiredArea_; }
   const std::vector<Vec2>& desiredPolygon() const override { return desiredPolygon_; }
-  double time() const override { return integrator->time(); }
+  double time() const override { return t_; }
   RunStatus status() const override { return status_; }
   const std::string& message() const override { return message_; }
   long steps() const override { return integrator->steps(); }
@@ -123,12 +132,21 @@ private:
   long frameIndex = 0;
   std::atomic<bool> stopRequested{false};
   std::unique_ptr<BoundaryDistance> boundaryDistance;
-  Eigen::VectorXd ydot;
-  std::vector<ContactReading> readings;
   double objectSize = 0.0;  // m, largest extent of the initial mesh
+  double t_ = 0.0;          // s, the last sample time (the integrator's steps run ahead of it)
 
-  const Eigen::VectorXd& state() const { return integrator->state(); }
-  void record(bool frameToo);
+  // Samples come from the last step's polynomial for only the components a sample reads (all
+  // positions, and what the contact forces need): cheaper than the whole state at every sample.
+  StiffIntegrator::LocalPolynomial polynomial;
+  bool polynomialCurrent = false;          // polynomial belongs to the integrator's last step
+  std::vector<int> heldVelocityColumn;     // per contact: polynomial column of its node's x velocity
+  Eigen::VectorXd sampleState;             // full size; valid in the polynomial's components
+  Eigen::VectorXd componentValues;         // the polynomial's components at the sample
+  std::vector<Vec2> heldAcceleration;      // m/s^2, per contact, at the sample
+  std::vector<Vec2> boundary;              // m, scratch
+
+  void recordAt(double t, bool frameToo);
+  void record(double t, const Eigen::VectorXd& y, bool frameToo);
   bool checkState();
 };
 
@@ -259,30 +277,55 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   integrator = std::make_unique<StiffIntegrator>(
       dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
       [dyn](double, const double* y, SparseMatrix& J) { return dyn->jacobian(y, J); }, options);
-  ydot.resize(dynamics->size());
   boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon_);
-  record(true);
+
+  const int N = mesh_.nodeCount();
+  std::vector<int>& components = polynomial.components;
+  for (int i = 0; i < 2 * N; ++i) components.push_back(i);
+  for (int i : dynamics->heldInternalForceInputs())
+    if (i >= 2 * N) components.push_back(i);
+  for (const Contact& c : contacts_) {
+    const auto column = std::lower_bound(components.begin(), components.end(), 2 * N + 2 * c.node);
+    heldVelocityColumn.push_back(static_cast<int>(column - components.begin()));
+  }
+  // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
+  sampleState = dynamics->restState();
+  Eigen::VectorXd ydot(dynamics->size());
+  dynamics->rhs(sampleState.data(), ydot.data());
+  for (const Contact& c : contacts_) heldAcceleration.push_back(ydot.segment<2>(dynamics->velocityOffset() + 2 * c.node));
+  record(0.0, sampleState, true);
 }
 
-void ShapingEngine::record(bool frameToo) {
-  const Eigen::VectorXd& y = state();
+void ShapingEngine::recordAt(double t, bool frameToo) {
+  if (!polynomialCurrent) polynomialCurrent = integrator->localPolynomial(polynomial);
+  if (frameToo) {
+    integrator->interpolate(t, sampleState);  // a frame draws tensions: the whole state
+  } else {
+    polynomial.values(t, componentValues);
+    for (size_t j = 0; j < polynomial.components.size(); ++j)
+      sampleState[polynomial.components[j]] = componentValues[static_cast<Eigen::Index>(j)];
+  }
+  for (size_t c = 0; c < contacts_.size(); ++c)
+    heldAcceleration[c] = Vec2(polynomial.rate(heldVelocityColumn[c], t), polynomial.rate(heldVelocityColumn[c] + 1, t));
+  record(t, sampleState, frameToo);
+}
+
+void ShapingEngine::record(double t, const Eigen::VectorXd& y, bool frameToo) {
   const int N = mesh_.nodeCount();
   Sample s;
-  s.t = time();
-  // Contact force = m pdd - F_int. pdd comes from the integrator's polynomial (the arms need not be
-  // evaluated at every sample); before the first step, from the right-hand side itself.
-  if (!integrator->derivative(s.t, ydot)) dynamics->rhs(y.data(), ydot.data());
-  const int vOffset = dynamics->velocityOffset();
+  s.t = t;
+  // Contact force = m pdd - F_int, pdd from the integrator's polynomial: the arms need not be
+  // evaluated at every sample.
   double sq = 0.0;
+  s.contactForce.reserve(contacts_.size());
   for (size_t c = 0; c < contacts_.size(); ++c) {
     const int node = contacts_[c].node;
     sq += (y.segment<2>(2 * node) - contacts_[c].target).squaredNorm();
-    const Vec2 pdd = ydot.segment<2>(vOffset + 2 * node);
-    s.contactForce.push_back(scenario_.plant.nodeMass * pdd - dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
+    s.contactForce.push_back(scenario_.plant.nodeMass * heldAcceleration[c] -
+                             dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
   }
   s.rmsError = contacts_.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts_.size()));
-  std::vector<Vec2> boundary;
-  boundary.reserve(mesh_.boundary.size());
+  boundary.clear();
   for (int b : mesh_.boundary) boundary.push_back(y.segment<2>(2 * b));
   s.area = polygonArea(boundary);
   s.areaError = std::abs(s.area - desiredArea_);
@@ -302,32 +345,33 @@ void ShapingEngine::record(bool frameToo) {
   recording_.samples.push_back(std::move(s));
 
   if (!frameToo) return;
-  dynamics->contactReadings(y.data(), readings);
   Frame f;
-  f.t = time();
+  f.t = t;
   f.nodes.assign(y.data(), y.data() + 2 * N);
   const std::vector<double> T = dynamics->tensions(y.data());
   f.tension.assign(T.begin(), T.end());
-  for (const ContactReading& r : readings) {
-    f.armAngles.push_back(static_cast<float>(r.q.x()));
-    f.armAngles.push_back(static_cast<float>(r.q.y()));
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    const auto q = dynamics->model().arms[k].inverseKinematics(y.segment<2>(2 * contacts_[k].node));
+    const Vec2 angles = q ? *q : Vec2::Zero();  // an arm that lost its node has already stopped the run
+    f.armAngles.push_back(static_cast<float>(angles.x()));
+    f.armAngles.push_back(static_cast<float>(angles.y()));
   }
   recording_.frames.push_back(std::move(f));
 }
 
 bool ShapingEngine::checkState() {
-  const Eigen::VectorXd& y = state();
+  const Eigen::VectorXd& y = integrator->state();
   if (!y.allFinite()) {
     status_ = RunStatus::Diverged;
-    message_ = "the state became non-finite at t = " + fmt(time(), 6) + " s";
+    message_ = "the state became non-finite at t = " + fmt(integrator->time(), 6) + " s";
     return false;
   }
   for (int n = 0; n < mesh_.nodeCount(); ++n) {
     const double moved = (y.segment<2>(2 * n) - mesh_.nodes[n]).norm();
     if (moved > 10.0 * objectSize) {
       status_ = RunStatus::Diverged;
-      message_ = "the object exploded at t = " + fmt(time(), 6) + " s: node " + std::to_string(n) + " moved " +
-                fmt(moved) + " m";
+      message_ = "the object exploded at t = " + fmt(integrator->time(), 6) + " s: node " + std::to_string(n) +
+                 " moved " + fmt(moved) + " m";
       return false;
     }
   }
@@ -343,26 +387,33 @@ RunStatus ShapingEngine::advanceTo(double tRequested) {
   while (!stopRequested) {
     const double nextSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
     if (nextSample > tEnd + 1e-12 * is.tEnd) break;
-    if (!integrator->advanceTo(std::min(nextSample, is.tEnd))) {
-      const int arm = dynamics->lastFailedContact();
-      if (arm >= 0 && integrator->error().find("recoverable") != std::string::npos) {
-        status_ = RunStatus::Error;
-        message_ = armName(arm, contacts_[arm]) + " could not follow its node at t = " + fmt(time(), 6) +
-                  " s (out of reach or singular): " + integrator->error();
-      } else {
-        status_ = RunStatus::Diverged;
-        message_ = "the integrator failed at t = " + fmt(time(), 6) + " s: " + integrator->error();
+    const double tSample = std::min(nextSample, is.tEnd);
+    // Step until the last step covers the sample time; every step's state is checked.
+    while (integrator->time() < tSample) {
+      polynomialCurrent = false;
+      if (!integrator->step(is.tEnd)) {
+        const int arm = dynamics->lastFailedContact();
+        const std::string when = fmt(integrator->time(), 6);
+        if (arm >= 0 && integrator->error().find("recoverable") != std::string::npos) {
+          status_ = RunStatus::Error;
+          message_ = armName(arm, contacts_[arm]) + " could not follow its node at t = " + when +
+                     " s (out of reach or singular): " + integrator->error();
+        } else {
+          status_ = RunStatus::Diverged;
+          message_ = "the integrator failed at t = " + when + " s: " + integrator->error();
+        }
+        return status_;
       }
-      return status_;
+      if (!checkState()) return status_;
     }
-    if (!checkState()) return status_;
     ++sampleIndex;
+    t_ = tSample;
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
-    const bool frame = time() >= nextFrame - 1e-9 * is.samplePeriod;
+    const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod;
     if (frame) ++frameIndex;
-    record(frame);
+    recordAt(t_, frame);
   }
-  if (time() >= is.tEnd - 1e-9 * is.samplePeriod) status_ = RunStatus::Finished;
+  if (t_ >= is.tEnd - 1e-9 * is.samplePeriod) status_ = RunStatus::Finished;
   else status_ = RunStatus::Ready;
   return status_;
 }
@@ -374,6 +425,7 @@ std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mo
 Simulation::Simulation(const Scenario& scenario, SetupMode mode)
     : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode)
                                                            : makeShapingEngine(scenario, mode)) {}
+Simulation::Simulation(std::unique_ptr<Engine> engine) : engine_(std::move(engine)) {}
 Simulation::~Simulation() = default;
 const Scenario& Simulation::scenario() const { return engine_->scenario(); }
 const Mesh& Simulation::mesh() const { return engine_->mesh(); }
@@ -394,7 +446,8 @@ Snapshot Simulation::snapshot() const { return engine_->snapshot(); }
 
 Snapshot ShapingEngine::snapshot() const {
   const ShapingEngine& e = *this;
-  const Eigen::VectorXd& y = e.state();
+  Eigen::VectorXd y = integrator->state();
+  if (integrator->steps() > 0) integrator->interpolate(t_, y);  // the steps run ahead of the last sample
   Snapshot s;
   s.t = e.time();
   const int N = e.mesh_.nodeCount();

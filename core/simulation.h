@@ -89,6 +89,8 @@ public:
   /// Builds mesh, arms and plan. Throws ScenarioError naming the field (or the arm) at fault:
   /// unmeshable shape, actuator count larger than the boundary, unreachable target, singular arm.
   explicit Simulation(const Scenario& scenario, SetupMode mode = SetupMode::Run);
+  /// Around an engine made elsewhere (a recorded run brought back: core/recorded_run.h).
+  explicit Simulation(std::unique_ptr<Engine> engine);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

@@ -135,33 +135,80 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
 
 StiffIntegrator::~StiffIntegrator() = default;
 
+bool StiffIntegrator::accept(int flag, double tret) {
+  const double* y = N_VGetArrayPointer(impl_->y);
+  std::copy(y, y + y_.size(), y_.data());
+  t_ = tret;
+  if (flag >= 0) return true;
+  if (impl_->lastMessage.empty()) {
+    char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODE
+    error_ = name ? name : "CVODE failed";
+    std::free(name);
+  } else {
+    error_ = impl_->lastMessage;
+  }
+  return false;
+}
+
 bool StiffIntegrator::advanceTo(double tout) {
   if (tout <= t_) return true;
   realtype tret = t_;
   const int flag = CVode(impl_->mem, tout, impl_->y, &tret, CV_NORMAL);
-  const double* y = N_VGetArrayPointer(impl_->y);
-  std::copy(y, y + y_.size(), y_.data());
-  t_ = tret;
-  if (flag < 0) {
-    if (impl_->lastMessage.empty()) {
-      char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODE
-      error_ = name ? name : "CVODE failed";
-      std::free(name);
-    } else {
-      error_ = impl_->lastMessage;
-    }
-    return false;
-  }
-  return true;
+  return accept(flag, tret);
 }
 
-bool StiffIntegrator::derivative(double t, Vector& dydt) const {
+bool StiffIntegrator::step(double stopTime) {
+  if (t_ >= stopTime) return true;
+  // ONE_STEP mode with a stop time: the step lands exactly on stopTime rather than past it.
+  CVodeSetStopTime(impl_->mem, stopTime);
+  realtype tret = t_;
+  const int flag = CVode(impl_->mem, stopTime, impl_->y, &tret, CV_ONE_STEP);
+  return accept(flag, tret);
+}
+
+bool StiffIntegrator::interpolate(double t, Vector& y) const {
   if (steps() == 0) return false;
-  dydt.resize(y_.size());
-  N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), dydt.data(), impl_->ctx);
-  const int flag = CVodeGetDky(impl_->mem, t, 1, out);
+  y.resize(y_.size());
+  N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), y.data(), impl_->ctx);
+  const int flag = CVodeGetDky(impl_->mem, t, 0, out);
   N_VDestroy(out);
   return flag == CV_SUCCESS;
+}
+
+bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
+  if (steps() == 0) return false;
+  realtype tn = 0.0;
+  int order = 0;
+  CVodeGetCurrentTime(impl_->mem, &tn);
+  CVodeGetLastOrder(impl_->mem, &order);
+  // At t = t_n, CVodeGetDky(k) is the k-th derivative of CVODE's interpolating polynomial, which has
+  // degree `order`; its Taylor coefficients are those derivatives over k!.
+  p.tn = tn;
+  p.c.resize(static_cast<Eigen::Index>(p.components.size()), order + 1);
+  Vector dky(y_.size());
+  N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), dky.data(), impl_->ctx);
+  double factorial = 1.0;
+  bool ok = true;
+  for (int k = 0; k <= order && ok; ++k) {
+    if (k > 0) factorial *= k;
+    ok = CVodeGetDky(impl_->mem, tn, k, out) == CV_SUCCESS;
+    for (size_t j = 0; j < p.components.size(); ++j) p.c(static_cast<Eigen::Index>(j), k) = dky[p.components[j]] / factorial;
+  }
+  N_VDestroy(out);
+  return ok;
+}
+
+void StiffIntegrator::LocalPolynomial::values(double t, Eigen::VectorXd& out) const {
+  const double dt = t - tn;
+  out = c.col(c.cols() - 1);
+  for (Eigen::Index k = c.cols() - 2; k >= 0; --k) out = out * dt + c.col(k);
+}
+
+double StiffIntegrator::LocalPolynomial::rate(int j, double t) const {
+  const double dt = t - tn;
+  double v = 0.0;
+  for (Eigen::Index k = c.cols() - 1; k >= 1; --k) v = v * dt + static_cast<double>(k) * c(j, k);
+  return v;
 }
 
 long StiffIntegrator::steps() const {

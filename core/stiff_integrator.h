@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace rheo {
 
@@ -39,14 +40,30 @@ public:
   StiffIntegrator(const StiffIntegrator&) = delete;
   StiffIntegrator& operator=(const StiffIntegrator&) = delete;
 
+  /// The last step's interpolating polynomial for some components only, as Taylor coefficients about
+  /// the step's end t_n: y_i(t) = sum_k c(j, k) (t - t_n)^k for i = components[j]. Evaluating a few
+  /// hundred components at many sample times is far cheaper than interpolating the whole state.
+  struct LocalPolynomial {
+    double tn = 0.0;                 // s
+    std::vector<int> components;     // indices into y
+    Eigen::MatrixXd c;               // components.size() x (order + 1): one column per power
+    /// All components at t (Horner over whole columns).
+    void values(double t, Eigen::VectorXd& out) const;
+    double rate(int j, double t) const;
+  };
+
   /// Integrates to tout (interpolating there; the internal steps may run past it).
   /// Returns false on failure; error() says why.
   bool advanceTo(double tout);
+  /// One internal step, never past stopTime; state() and time() are then the step's end.
+  bool step(double stopTime);
   double time() const { return t_; }
   const Vector& state() const { return y_; }
-  /// dy/dt at t from the integrator's interpolating polynomial (t within the last step).
+  /// The whole state at t within the last step. False before the first step.
+  bool interpolate(double t, Vector& y) const;
+  /// Fills p for its components from the last step (the step that ended at time()).
   /// False before the first step.
-  bool derivative(double t, Vector& dydt) const;
+  bool localPolynomial(LocalPolynomial& p) const;
   long steps() const;
   long rhsEvaluations() const;
   long jacobianEvaluations() const;
@@ -57,6 +74,7 @@ public:
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  bool accept(int cvodeFlag, double tReached);  // takes CVODE's state; false (with error_) on failure
   Vector y_;
   double t_ = 0.0;
   std::string error_;

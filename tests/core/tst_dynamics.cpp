@@ -1,12 +1,20 @@
-// The coupled object-and-arms system: the paper's default mesh, rest stays rest, and the analytic
-// Jacobian the integrator relies on against central finite differences of the right-hand side.
+// The coupled object-and-arms system: the paper's default mesh, rest stays rest, the analytic
+// Jacobian the integrator relies on against central finite differences of the right-hand side, and
+// the integrator's shortcuts (the reduced Newton solve, the refilled Jacobian, the sampled
+// polynomial) against the plain computations they replace.
 #include "core/coupled_dynamics.h"
 #include "core/mesh.h"
+#include "core/reduced_newton_solver.h"
+#include "core/scenario.h"
 #include "core/shape.h"
+#include "core/simulation.h"
 #include "core/stiff_integrator.h"
 
+#include <Eigen/SparseLU>
 #include <QtTest>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <random>
 
 using namespace rheo;
@@ -116,6 +124,139 @@ private slots:
       }
     }
     QVERIFY2(worst < 2e-3, qPrintable(QString("worst relative error %1 at (%2, %3): analytic %4").arg(worst).arg(worstRow).arg(worstCol).arg(Jd(worstRow, worstCol))));
+  }
+
+  // A second call into the same matrix refills the values in place; it must equal a fresh assembly.
+  void jacobianRefilledInPlaceEqualsFreshAssembly() {
+    const CoupledDynamics dyn(makeModel(12, true, true));
+    SparseMatrix reused, fresh;
+    QCOMPARE(dyn.jacobian(perturbedState(dyn, 1).data(), reused), 0);
+    const Eigen::VectorXd y = perturbedState(dyn, 2);
+    QCOMPARE(dyn.jacobian(y.data(), reused), 0);
+    QCOMPARE(dyn.jacobian(y.data(), fresh), 0);
+    QCOMPARE(reused.nonZeros(), fresh.nonZeros());
+    QCOMPARE(Eigen::MatrixXd(reused - fresh).cwiseAbs().maxCoeff(), 0.0);
+    QVERIFY(Eigen::MatrixXd(fresh).cwiseAbs().maxCoeff() > 0.0);
+  }
+
+  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J,
+  // for each gamma in turn (the later setups refactor with the first pivot order).
+  void reducedNewtonSolveSolvesTheWholeSystem_data() { jacobianAgainstFiniteDifferences_data(); }
+  void reducedNewtonSolveSolvesTheWholeSystem() {
+    QFETCH(bool, mismatch);
+    QFETCH(bool, robust);
+    const CoupledDynamics dyn(makeModel(12, mismatch, robust));
+    const Eigen::VectorXd y = perturbedState(dyn, 3);
+    SparseMatrix J;
+    QCOMPARE(dyn.jacobian(y.data(), J), 0);
+    ReducedNewtonSolver solver(2 * dyn.nodeCount());
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g;
+    for (double gamma : {1e-6, 3e-3, 1e-4}) {
+      SparseMatrix I(dyn.size(), dyn.size());
+      I.setIdentity();
+      SparseMatrix A = I - gamma * J;
+      A.makeCompressed();
+      QVERIFY(solver.setup(Eigen::Map<const SparseMatrix>(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(),
+                                                          A.innerIndexPtr(), A.valuePtr())));
+      Eigen::VectorXd r(dyn.size());
+      for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
+      Eigen::VectorXd d = r;
+      solver.solve(d.data());
+      // As accurate as a sparse LU of the whole matrix (the robust loop's gains make A ill-conditioned).
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(A.cast<double>());
+      const Eigen::VectorXd reference = lu.solve(r);
+      const double residual = (A * d - r).norm() / r.norm();
+      const double referenceResidual = (A * reference - r).norm() / r.norm();
+      QVERIFY2(residual < std::max(10.0 * referenceResidual, 1e-13),
+               qPrintable(QString("gamma %1: relative residual %2, whole-matrix LU %3").arg(gamma).arg(residual).arg(referenceResidual)));
+    }
+  }
+
+  // A matrix without the mechanical structure is refused, not solved wrongly.
+  void reducedNewtonSolveRefusesOtherStructures() {
+    const CoupledDynamics dyn(makeModel(6, false, false));
+    SparseMatrix J;
+    QCOMPARE(dyn.jacobian(dyn.restState().data(), J), 0);
+    SparseMatrix I(dyn.size(), dyn.size());
+    I.setIdentity();
+    SparseMatrix A = I - 1e-3 * J;
+    A.coeffRef(0, 2 * dyn.nodeCount() + 5) = 0.5;  // x' depending on a velocity other than its own
+    A.makeCompressed();
+    ReducedNewtonSolver solver(2 * dyn.nodeCount());
+    QVERIFY(!solver.setup(Eigen::Map<const SparseMatrix>(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(),
+                                                         A.innerIndexPtr(), A.valuePtr())));
+  }
+
+  // Samples come from the last step's polynomial for some components: it must be CVODE's own
+  // interpolant there, and its rate the derivative of it.
+  void localPolynomialIsTheIntegratorsInterpolant() {
+    const CoupledDynamics dyn(makeModel(12, false, false));
+    StiffIntegrator::Options o;
+    o.relTol = 1e-5;
+    o.absTol = Eigen::VectorXd::Constant(dyn.size(), 1e-8);
+    o.secondOrderSize = 2 * dyn.nodeCount();
+    StiffIntegrator integrator(
+        dyn.restState(), 0.0, [&dyn](double, const double* s, double* d) { return dyn.rhs(s, d); },
+        [&dyn](double, const double* s, SparseMatrix& J) { return dyn.jacobian(s, J); }, o);
+    StiffIntegrator::LocalPolynomial p;
+    QVERIFY(!integrator.localPolynomial(p));  // no step yet
+    for (int k = 0; k < dyn.size(); k += 7) p.components.push_back(k);
+    Eigen::VectorXd full, values, later;
+    double checked = 0;
+    while (integrator.time() < 0.2) {
+      const double t0 = integrator.time();
+      QVERIFY(integrator.step(1.0));
+      QVERIFY(integrator.localPolynomial(p));
+      QCOMPARE(p.tn, integrator.time());
+      for (double f : {0.0, 0.3, 0.77, 1.0}) {
+        const double h = integrator.time() - t0;
+        const double t = t0 + f * h;
+        QVERIFY(integrator.interpolate(t, full));
+        p.values(t, values);
+        for (size_t j = 0; j < p.components.size(); ++j) {
+          const int i = p.components[j];
+          QVERIFY(std::abs(values[j] - full[i]) <= 1e-12 * (1.0 + std::abs(full[i])));
+        }
+        if (f == 0.0 || f == 1.0) continue;
+        // The rate against a central difference of the interpolant inside the step.
+        const double dt = 1e-3 * h;
+        Eigen::VectorXd before, after;
+        QVERIFY(integrator.interpolate(t - dt, before));
+        QVERIFY(integrator.interpolate(t + dt, after));
+        for (size_t j = 0; j < p.components.size(); ++j) {
+          const int i = p.components[j];
+          const double slope = (after[i] - before[i]) / (2 * dt);
+          const double rate = p.rate(static_cast<int>(j), t);
+          // The quotient's own round-off: a few ulps of the values over 2 dt.
+          const double roundOff = 8 * std::numeric_limits<double>::epsilon() * std::max(std::abs(after[i]), std::abs(before[i])) / (2 * dt);
+          QVERIFY2(std::abs(rate - slope) <= 1e-4 * std::abs(slope) + roundOff + 1e-12,
+                   qPrintable(QString("component %1 at t = %2: rate %3, difference quotient %4").arg(i).arg(t).arg(rate).arg(slope)));
+        }
+        ++checked;
+      }
+    }
+    QVERIFY(checked > 20);
+  }
+
+  // The reduced Newton solve changes the round-off, not the trajectory: a Set 1 transient with it and
+  // with KLU on the whole system (RHEOSHAPE_FULL_NEWTON) ends in the same place.
+  void reducedAndFullNewtonGiveTheSameRun() {
+    Scenario s = loadScenario(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set1-square-n12.json");
+    s.integrator.tEnd = 0.5;
+    Simulation reduced(s);
+    QVERIFY(reduced.run() == RunStatus::Finished);
+    qputenv("RHEOSHAPE_FULL_NEWTON", "1");
+    Simulation full(s);
+    qunsetenv("RHEOSHAPE_FULL_NEWTON");
+    QVERIFY(full.run() == RunStatus::Finished);
+    const auto a = reduced.snapshot().nodes, b = full.snapshot().nodes;
+    double worst = 0.0;
+    for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
+    QVERIFY2(worst < 1e-9, qPrintable(QString("nodes differ by %1 m").arg(worst)));
+    QCOMPARE(reduced.recording().samples.size(), full.recording().samples.size());
+    const double rmsA = reduced.recording().samples.back().rmsError, rmsB = full.recording().samples.back().rmsError;
+    QVERIFY(std::abs(rmsA - rmsB) < 1e-9);
   }
 };
 
