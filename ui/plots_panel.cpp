@@ -20,11 +20,16 @@ const QColor kPickPalette[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor
                                QColor(140, 86, 75),  QColor(227, 119, 194)};
 const QColor kRmsColor(31, 119, 180);
 const QColor kAreaColor(44, 120, 44);
+QString shapingRmsTitle() { return PlotsPanel::tr("RMS shape error at the actuation points"); }
 QString forceKey(int c) { return QStringLiteral("force:%1").arg(c); }
+QString fingerForceKey(int finger, FingerForce which) {
+  return (which == FingerForce::Normal ? QStringLiteral("normal:%1") : QStringLiteral("tangential:%1"))
+      .arg(finger);
+}
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
-  rms_ = new TimeSeriesPlot(tr("RMS shape error at the actuation points"), tr("RMS error e (m)"), true, this);
+  rms_ = new TimeSeriesPlot(shapingRmsTitle(), tr("RMS error e (m)"), true, this);
   forces_ = new TimeSeriesPlot(tr("Contact forces"), tr("force (N)"), false, this);
   area_ = new TimeSeriesPlot(tr("Area dissimilarity |A \u2212 A_d|"), tr("area (m\u00b2)"), false, this);
   rms_->setObjectName(QStringLiteral("rmsPlot"));
@@ -96,6 +101,10 @@ bool PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& p
   contacts_ = contacts;
   shownSamples_ = 0;
   lastSamples_ = nullptr;
+  fingerForces_ = false;  // until this run's samples show fingertips
+  componentBox_->setEnabled(true);
+  forces_->chart()->setTitle(tr("Contact forces"));
+  rms_->chart()->setTitle(shapingRmsTitle());
   rmsName_ = currentLabel.isEmpty() ? tr("RMS error") : currentLabel;
   areaName_ = currentLabel.isEmpty() ? tr("|A \u2212 A_d|") : currentLabel;
   rms_->setTrace(QStringLiteral("rms"), rmsName_, kRmsColor, {});
@@ -120,12 +129,28 @@ void PlotsPanel::update(const std::vector<Sample>& samples) {
     shownSamples_ = 0;
     rms_->setTrace(QStringLiteral("rms"), rmsName_, kRmsColor, {});
     area_->setTrace(QStringLiteral("area"), areaName_, kAreaColor, {});
-    rebuildForces(samples);
+    rebuildForces({});  // empty: the appends below fill them, as they do the RMS and area traces
   }
   if (samples.size() == shownSamples_) return;
+  if (const bool fingers = !samples.back().fingers.empty(); fingers != fingerForces_) {
+    fingerForces_ = fingers;
+    componentBox_->setEnabled(!fingers);  // a finger's forces are its normal and tangential ones
+    forces_->chart()->setTitle(fingers ? tr("Finger forces: normal and tangential") : tr("Contact forces"));
+    // Pick and place measures its error over every boundary node (core/pick_and_place.h).
+    rms_->chart()->setTitle(fingers ? tr("RMS shape error over the boundary nodes") : shapingRmsTitle());
+    rebuildForces(
+        std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(shownSamples_)));
+  }
   rms_->appendToTrace(QStringLiteral("rms"), rmsSeries(samples, shownSamples_));
   area_->appendToTrace(QStringLiteral("area"), areaErrorSeries(samples, shownSamples_));
-  for (int c : picked_) forces_->appendToTrace(forceKey(c), forceSeries(samples, c, component_, shownSamples_));
+  for (int c : picked_) {
+    if (fingerForces_) {
+      for (FingerForce which : {FingerForce::Normal, FingerForce::Tangential})
+        forces_->appendToTrace(fingerForceKey(c, which), fingerForceSeries(samples, c, which, shownSamples_));
+    } else {
+      forces_->appendToTrace(forceKey(c), forceSeries(samples, c, component_, shownSamples_));
+    }
+  }
   shownSamples_ = samples.size();
 }
 
@@ -152,8 +177,15 @@ void PlotsPanel::rebuildForces(const std::vector<Sample>& samples) {
   forces_->clearTraces();
   for (std::size_t i = 0; i < picked_.size(); ++i) {
     const int c = picked_[i];
-    forces_->setTrace(forceKey(c), contactName(c), pickColor(static_cast<int>(i)),
-                      forceSeries(samples, c, component_, 0));
+    const QColor color = pickColor(static_cast<int>(i));
+    if (fingerForces_) {  // numbered from 0, as in grasp.csv and the engine's messages
+      forces_->setTrace(fingerForceKey(c, FingerForce::Normal), tr("normal %1").arg(c), color,
+                        fingerForceSeries(samples, c, FingerForce::Normal, 0));
+      forces_->setTrace(fingerForceKey(c, FingerForce::Tangential), tr("tangential %1").arg(c),
+                        color.lighter(150), fingerForceSeries(samples, c, FingerForce::Tangential, 0));
+    } else {
+      forces_->setTrace(forceKey(c), contactName(c), color, forceSeries(samples, c, component_, 0));
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The live plots of a run, fed from the controller's recording mirror: RMS shape error (Figs. 9-10,
-// linear or log), forces at the picked contacts (Figs. 12-13) and the area dissimilarity (Fig. 11).
+// linear or log), forces at the picked contacts (Figs. 12-13; for a pick-and-place run each picked
+// finger's normal and tangential force) and the area dissimilarity (Fig. 11).
 // Starting a new run moves the previous one into the plots as an earlier run, so runs with 12, 18,
 // 24 and 36 actuators can be compared in one picture.
 #include "core/recording.h"
@@ -67,6 +68,7 @@ private:
   std::vector<Contact> contacts_;
   std::vector<int> picked_;
   ForceComponent component_ = ForceComponent::Magnitude;
+  bool fingerForces_ = false;  // the samples carry fingertips: plot their normal and tangential forces
   std::size_t shownSamples_ = 0;
   const std::vector<Sample>* lastSamples_ = nullptr;
 };

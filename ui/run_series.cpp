@@ -36,6 +36,20 @@ QVector<QPointF> forceSeries(const std::vector<Sample>& samples, int contact, Fo
   return out;
 }
 
+QVector<QPointF> fingerForceSeries(const std::vector<Sample>& samples, int finger, FingerForce which,
+                                   std::size_t from) {
+  QVector<QPointF> out;
+  if (finger < 0) return out;
+  out.reserve(static_cast<qsizetype>(samples.size() - std::min(from, samples.size())));
+  for (std::size_t i = from; i < samples.size(); ++i) {
+    const auto& fingers = samples[i].fingers;
+    if (static_cast<std::size_t>(finger) >= fingers.size()) continue;
+    const FingerSample& g = fingers[static_cast<std::size_t>(finger)];
+    out.push_back({samples[i].t, which == FingerForce::Normal ? g.normal : g.tangential});
+  }
+  return out;
+}
+
 std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts, const std::vector<double>& anglesDeg) {
   std::vector<int> picked;
   for (double wanted : anglesDeg) {

@@ -11,6 +11,8 @@
 namespace rheo::ui {
 
 enum class ForceComponent { Magnitude, X, Y };
+/// Which force of a pick-and-place fingertip (FingerSample::normal, FingerSample::tangential).
+enum class FingerForce { Normal, Tangential };
 
 /// (t s, RMS error m) from samples[from, end).
 QVector<QPointF> rmsSeries(const std::vector<Sample>& samples, std::size_t from = 0);
@@ -19,6 +21,9 @@ QVector<QPointF> areaErrorSeries(const std::vector<Sample>& samples, std::size_t
 /// (t s, force N) of one contact; samples without that contact are skipped.
 QVector<QPointF> forceSeries(const std::vector<Sample>& samples, int contact, ForceComponent component,
                              std::size_t from = 0);
+/// (t s, force N) of one fingertip of a pick-and-place run; samples without that finger are skipped.
+QVector<QPointF> fingerForceSeries(const std::vector<Sample>& samples, int finger, FingerForce which,
+                                   std::size_t from = 0);
 
 /// For each angle (deg), the contact whose initial polar angle is nearest to it (distance on the
 /// circle). The paper's Figs. 12-13 show the contacts at 0, 50 and 90 degrees. Duplicates removed.

@@ -32,6 +32,7 @@ struct SceneContent {
   WorkCellGeometry workCell;
   std::vector<Vec2> fingers;                // m, fingertip centres
   std::vector<bool> fingerSlip;             // per fingertip: the friction cone was exceeded
+  std::vector<Vec2> fingerForces;           // N, in-plane force of each fingertip on the object
   double time = 0.0;                        // s
   QString caption;                          // top-left text, e.g. the time and scenario name
   QString error;                            // shown in red when the scenario cannot be built
@@ -44,6 +45,7 @@ struct SceneState {
   std::vector<Eigen::Vector2d> armAngles;   // rad per arm
   std::vector<Vec2> fingers;                // m per fingertip (pick and place)
   std::vector<bool> fingerSlip;
+  std::vector<Vec2> fingerForces;           // N per fingertip, on the object
   double time = 0.0;                        // s
   QString caption;
 };

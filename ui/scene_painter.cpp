@@ -25,6 +25,11 @@ const QColor kArmColor(110, 110, 120);
 const QColor kAssignmentColor(150, 150, 150);
 const QColor kDesiredHandleColor(255, 140, 0);
 const QColor kInitialHandleColor(31, 119, 180);
+const QColor kFingerColor(160, 160, 170, 180);
+const QColor kSlippingFingerColor(255, 150, 150, 180);
+const QColor kForceArrowColor(235, 120, 0);  // orange: apart from the tension reds and blues
+// m per N of a contact-force arrow: the paper's 1.78 N grip is drawn 18 mm long, under half the object.
+constexpr double kForceArrowMetresPerNewton = 0.01;
 
 QPolygonF toPolygon(const std::vector<Vec2>& points, const ViewTransform& view) {
   QPolygonF polygon;
@@ -46,6 +51,19 @@ void drawAsterisk(QPainter& p, const QPointF& c, double r) {
     const QPointF d(r * std::cos(a), r * std::sin(a));
     p.drawLine(c - d, c + d);
   }
+}
+
+/// A line from tail to head with a filled head about 8 px long (pen and brush set by the caller).
+void drawArrow(QPainter& p, const QPointF& tail, const QPointF& head) {
+  const QPointF d = head - tail;
+  const double length = std::hypot(d.x(), d.y());
+  if (length < 1e-9) return;
+  const QPointF u = d / length;
+  const QPointF n(-u.y(), u.x());
+  const double headLength = std::min(8.0, 0.5 * length);
+  const QPointF base = head - u * headLength;
+  p.drawLine(tail, base);
+  p.drawPolygon(QPolygonF({head, base + n * (0.45 * headLength), base - n * (0.45 * headLength)}));
 }
 
 void drawCross(QPainter& p, const QPointF& c, double r) {
@@ -226,8 +244,13 @@ void paintSymbolLegend(QPainter& p, const QRectF& viewport, double top, bool gri
   if (gripper) {
     row(QStringLiteral("fingertip (red: slipping)"), [&](QPointF c) {
       p.setPen(cosmeticPen(QColor(40, 40, 40), 1.2));
-      p.setBrush(QColor(160, 160, 170, 180));
+      p.setBrush(kFingerColor);
       p.drawEllipse(c, 5.0, 5.0);
+    });
+    row(QStringLiteral("contact force (10 mm per N)"), [&](QPointF c) {
+      p.setPen(cosmeticPen(kForceArrowColor, 2.2));
+      p.setBrush(kForceArrowColor);
+      drawArrow(p, c - QPointF(11, 0), c + QPointF(11, 0));
     });
     row(QStringLiteral("hand path, pick and place \u00d7"), [&](QPointF c) {
       p.setPen(cosmeticPen(QColor(44, 160, 44), 1.4, Qt::DashDotLine));
@@ -282,8 +305,24 @@ void paintFingers(QPainter& p, const SceneContent& content, const ViewTransform&
   for (std::size_t f = 0; f < content.fingers.size(); ++f) {
     const bool slip = f < content.fingerSlip.size() && content.fingerSlip[f];
     p.setPen(cosmeticPen(slip ? QColor(200, 0, 0) : QColor(40, 40, 40), slip ? 2.5 : 1.2));
-    p.setBrush(slip ? QColor(255, 150, 150, 180) : QColor(160, 160, 170, 180));
+    p.setBrush(slip ? kSlippingFingerColor : kFingerColor);
     p.drawEllipse(view.toWidget(content.fingers[f]), r, r);
+  }
+}
+
+// The force each fingertip exerts on the object, as an arrow from the fingertip's rim along the force.
+// The force is mostly the pad's normal push, so the rim point along it is where the finger touches.
+void paintFingerForces(QPainter& p, const SceneContent& content, const ViewTransform& view) {
+  const std::size_t count = std::min(content.fingers.size(), content.fingerForces.size());
+  p.setPen(cosmeticPen(kForceArrowColor, 2.2));
+  p.setBrush(kForceArrowColor);
+  for (std::size_t f = 0; f < count; ++f) {
+    const Vec2& force = content.fingerForces[f];
+    const double newtons = force.norm();
+    if (!std::isfinite(newtons) || newtons * kForceArrowMetresPerNewton * view.pixelsPerMetre < 2.0) continue;
+    const Vec2 direction = force / newtons;
+    const Vec2 tail = content.fingers[f] + content.workCell.fingertipRadius * direction;
+    drawArrow(p, view.toWidget(tail), view.toWidget(tail + newtons * kForceArrowMetresPerNewton * direction));
   }
 }
 
@@ -359,6 +398,7 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
   }
   if (layers.targets) paintPlan(painter, content, view);
   paintFingers(painter, content, view);
+  paintFingerForces(painter, content, view);
   paintContacts(painter, content, view);
   paintHandles(painter, content, view);
 

@@ -43,6 +43,7 @@ void SceneView::setState(const SceneState& state) {
   if (state.armAngles.size() == content_.contacts.size()) content_.armAngles = state.armAngles;
   content_.fingers = state.fingers;
   content_.fingerSlip = state.fingerSlip;
+  content_.fingerForces = state.fingerForces;
   content_.time = state.time;
   content_.caption = state.caption;
   update();
