@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
 
   rheo::ui::MainWindow window;
   window.restoreSettings();
-  rheo::ui::applyInteractiveCommandLine(window, commandLine);
   window.show();
+  // Work left by a session that crashed comes first; restored, it replaces the command line's file.
+  if (!window.offerRecovery()) rheo::ui::applyInteractiveCommandLine(window, commandLine);
   return app.exec();
 }

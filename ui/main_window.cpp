@@ -3,9 +3,11 @@
 #include "core/output.h"
 #include "rheoshape/version.h"
 #include "ui/actuator_panel.h"
+#include "ui/autosave.h"
 #include "ui/parameters_panel.h"
 #include "ui/plots_panel.h"
 #include "ui/recent_files.h"
+#include "ui/recovery_store.h"
 #include "ui/replay_bar.h"
 #include "ui/run_series.h"
 #include "ui/run_controls.h"
@@ -26,8 +28,11 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QLocale>
 #include <QMenuBar>
+#include <QEventLoop>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
@@ -106,6 +111,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   onScenarioChanged();
   updateTitle();
   resize(1600, 1000);
+
+  autosave_ = new Autosave([this] { return unsavedWork(); }, this);
+  autosave_->setEnabled(true);
+}
+
+void MainWindow::setInteractive(bool on) {
+  interactive_ = on;
+  autosave_->setEnabled(on);
 }
 
 MainWindow::~MainWindow() {
@@ -388,6 +401,7 @@ SceneState stateOf(const Snapshot& snapshot, const QString& caption) {
   for (const FingerSample& f : snapshot.fingers) {
     state.fingers.push_back(f.position);
     state.fingerSlip.push_back(f.slip);
+    state.fingerForces.push_back(f.force);
   }
   state.time = snapshot.t;
   state.caption = caption;
@@ -415,13 +429,16 @@ void MainWindow::showFrame(int index) {
   for (std::size_t i = 0; i < state.armAngles.size(); ++i)
     state.armAngles[i] = Eigen::Vector2d(frame.armAngles[2 * i], frame.armAngles[2 * i + 1]);
   for (std::size_t i = 0; i + 1 < frame.fingers.size(); i += 2) state.fingers.emplace_back(frame.fingers[i], frame.fingers[i + 1]);
-  // Slip is recorded per sample, not per frame: take it from the sample at the frame's time.
+  // Slip and forces are recorded per sample, not per frame: take them from the sample at the frame's time.
   const auto& samples = controller_->recording().samples;
   if (!samples.empty() && !state.fingers.empty()) {
     const auto it = std::lower_bound(samples.begin(), samples.end(), frame.t - 1e-12,
                                      [](const Sample& s, double t) { return s.t < t; });
     if (it != samples.end())
-      for (const FingerSample& f : it->fingers) state.fingerSlip.push_back(f.slip);
+      for (const FingerSample& f : it->fingers) {
+        state.fingerSlip.push_back(f.slip);
+        state.fingerForces.push_back(f.force);
+      }
   }
   state.time = frame.t;
   state.caption = tr("%1   replay t = %2 s").arg(QString::fromStdString(controller_->scenario().name)).arg(frame.t, 0, 'f', 2);
@@ -452,7 +469,8 @@ void MainWindow::updateTitle() {
                            ? (exampleDocument_ ? tr("%1 (example)").arg(QString::fromStdString(document_->scenario().name))
                                                : tr("Untitled"))
                            : QFileInfo(document_->fileName()).fileName();
-  setWindowTitle(tr("%1[*] - RheoShape").arg(name));
+  setWindowTitle(document_->isRecovered() ? tr("%1 (recovered)[*] - RheoShape").arg(name)
+                                          : tr("%1[*] - RheoShape").arg(name));
   setWindowModified(document_->isDirty());
 }
 
@@ -553,6 +571,20 @@ bool MainWindow::saveTo(const QString& path) {
 
 bool MainWindow::save() {
   if (document_->fileName().isEmpty()) return saveAs();
+  if (document_->isRecovered() && interactive_) {
+    // The original file may have changed since the crash: overwrite it only when asked to.
+    QMessageBox box(QMessageBox::Question, tr("Save recovered scenario"),
+                    tr("This scenario was recovered after RheoShape did not close normally. Save it over %1?")
+                        .arg(QDir::toNativeSeparators(document_->fileName())),
+                    QMessageBox::NoButton, this);
+    QPushButton* overwrite = box.addButton(tr("Save over it"), QMessageBox::AcceptRole);
+    QPushButton* elsewhere = box.addButton(tr("Save As..."), QMessageBox::ActionRole);
+    box.addButton(QMessageBox::Cancel);
+    box.setDefaultButton(elsewhere);
+    box.exec();
+    if (box.clickedButton() == elsewhere) return saveAs();
+    if (box.clickedButton() != overwrite) return false;
+  }
   return saveTo(document_->fileName());
 }
 
@@ -617,6 +649,7 @@ QString MainWindow::exportRunData(const QString& dir) {
     }
   });
   if (!have) return tr("there is no run to export (%1)").arg(controller_->message());
+  if (error.isEmpty()) exportedRunRevision_ = runRevision();  // this run's data is saved now
   return error;
 }
 
@@ -722,7 +755,129 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   }
   controller_->pause();
   if (interactive_) saveSettings();
+  autosave_->finish();  // a normal exit, saved or discarded: nothing to recover
   event->accept();
+}
+
+// ---- crash recovery -----------------------------------------------------------------------------
+
+quint64 MainWindow::runRevision() const {
+  // Within a generation the recording only grows, so generation and size identify its data.
+  const Recording& r = controller_->recording();
+  return (controller_->generation() << 40) | quint64(r.samples.size() + r.frames.size());
+}
+
+std::optional<RecoveryContent> MainWindow::unsavedWork() const {
+  const Recording& recording = controller_->recording();
+  const std::string scenarioJson = scenarioToJson(document_->scenario());
+  // A run is worth keeping once it has advanced, until it is exported; it must be of this scenario
+  // (right after an edit the controller may still hold the previous one's).
+  const bool runUnsaved = !recording.samples.empty() && recording.samples.back().t > 0.0 &&
+                          exportedRunRevision_ != runRevision() && scenarioToJson(controller_->scenario()) == scenarioJson;
+  if (!document_->isDirty() && !runUnsaved) return std::nullopt;
+  RecoveryContent content;
+  content.scenarioJson = scenarioJson;
+  content.originalPath = document_->fileName();
+  content.dirty = document_->isDirty();
+  if (runUnsaved) {
+    const quint64 revision = runRevision();
+    if (!runCopy_ || runCopyRevision_ != revision) {
+      auto run = std::make_shared<RecordedRun>();
+      run->recording = recording;  // the GUI's own mirror: no lock on the worker's Simulation
+      run->info.status = controller_->state() == SimulationController::State::Failed ? RunStatus::Error : RunStatus::Finished;
+      run->info.message = controller_->message().toStdString();
+      run->info.steps = controller_->steps();
+      run->wallSeconds = controller_->runInfo().wallSeconds;
+      runCopy_ = std::move(run);
+      runCopyRevision_ = revision;
+    }
+    content.run = runCopy_;
+    content.runRevision = revision;
+  }
+  return content;
+}
+
+RecoveryChoice MainWindow::askAboutRecovery(const RecoveryOffer& offer) {
+  QMessageBox box(QMessageBox::Question, tr("Recover unsaved work"), offer.text, QMessageBox::NoButton, this);
+  box.setObjectName(QStringLiteral("recoveryBox"));
+  QPushButton* restore = offer.work ? box.addButton(tr("Restore"), QMessageBox::AcceptRole) : nullptr;
+  QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+  QPushButton* later = box.addButton(tr("Later"), QMessageBox::RejectRole);
+  box.setDefaultButton(restore ? restore : later);
+  box.setEscapeButton(later);
+  box.exec();
+  if (restore && box.clickedButton() == restore) return RecoveryChoice::Restore;
+  if (box.clickedButton() == discard) return RecoveryChoice::Discard;
+  return RecoveryChoice::Later;
+}
+
+namespace {
+QString describe(const RecoveredWork& work) {
+  const QString file = work.originalPath.isEmpty() ? MainWindow::tr("untitled")
+                                                   : QDir::toNativeSeparators(work.originalPath);
+  QString text = MainWindow::tr("RheoShape did not close normally. This unsaved work was kept:\n\n"
+                                "Scenario \"%1\" (%2)%3\n")
+                     .arg(QString::fromStdString(work.scenario.name), file,
+                          work.dirty ? MainWindow::tr(", with unsaved changes") : QString());
+  if (work.run && !work.run->recording.samples.empty())
+    text += MainWindow::tr("A recorded run: %1 samples, to t = %2 s\n")
+                .arg(work.run->recording.samples.size())
+                .arg(work.run->recording.samples.back().t, 0, 'f', 2);
+  text += MainWindow::tr("Kept at %1\n\nRestore it, discard it, or decide later (it is kept until then)?")
+              .arg(QLocale().toString(work.savedAt, QLocale::ShortFormat));
+  return text;
+}
+}  // namespace
+
+bool MainWindow::offerRecovery() {
+  if (!interactive_) return false;
+  bool restored = false;
+  for (StaleRecoveryEntry& entry : autosave_->store().findStale()) {
+    if (restored) {  // one document per window: the others wait for a later start
+      entry.release();
+      continue;
+    }
+    RecoveredWork work;
+    QString error;
+    RecoveryOffer offer;
+    if (entry.read(&work, &error)) {
+      offer.work = &work;
+      offer.text = describe(work);
+    } else {
+      offer.text = tr("RheoShape did not close normally, and the work it kept cannot be read:\n\n%1\n\n"
+                      "Discard it, or keep it for later?").arg(error);
+    }
+    const RecoveryChoice choice = recoveryChooser_ ? recoveryChooser_(offer) : askAboutRecovery(offer);
+    if (choice == RecoveryChoice::Restore && offer.work) {
+      restoreRecoveredWork(work);
+      restored = true;
+      // The old entry goes only once this window's own entry holds the same work.
+      if (controller_->isLoading()) {
+        QEventLoop loop;
+        connect(controller_, &SimulationController::loaded, &loop, &QEventLoop::quit);
+        connect(controller_, &SimulationController::loadFailed, &loop, &QEventLoop::quit);
+        loop.exec();
+      }
+      const bool runBack = !work.run || controller_->recording().samples.size() == work.run->recording.samples.size();
+      if (runBack && autosave_->saveNow().isEmpty()) entry.remove();
+      else entry.release();
+    } else if (choice == RecoveryChoice::Discard) {
+      entry.remove();
+    } else {
+      entry.release();
+    }
+  }
+  return restored;
+}
+
+void MainWindow::restoreRecoveredWork(const RecoveredWork& work) {
+  exampleDocument_ = false;
+  document_->resetRecovered(work.scenario, work.originalPath);  // a fresh run of it is queued ...
+  if (work.run) controller_->loadRecorded(work.scenario, work.run);  // ... and replaced by the recorded one
+  exportedRunRevision_.reset();
+  scene_->fitToView();
+  updateTitle();
+  statusBar()->showMessage(tr("Recovered unsaved work from %1").arg(QLocale().toString(work.savedAt, QLocale::ShortFormat)), 8000);
 }
 
 }  // namespace rheo::ui

@@ -9,6 +9,9 @@
 #include <QMainWindow>
 #include <QPointer>
 #include <QStringList>
+#include <functional>
+#include <memory>
+#include <optional>
 
 class QMenu;
 class QMessageBox;
@@ -18,6 +21,10 @@ class QLabel;
 namespace rheo::ui {
 
 class ActuatorPanel;
+class Autosave;
+struct RecordedRun;
+struct RecoveredWork;
+struct RecoveryContent;
 class ParametersPanel;
 class PlotsPanel;
 class ReplayBar;
@@ -28,10 +35,21 @@ class ShapeEditor;
 class SimulationController;
 class TimeSeriesPlot;
 
+/// The answer to "unsaved work from a session that crashed was found".
+enum class RecoveryChoice { Restore, Discard, Later };
+/// What the question shows: the text of the box, and the work (nullptr when the entry is unreadable,
+/// which can only be discarded or left).
+struct RecoveryOffer {
+  QString text;
+  const RecoveredWork* work = nullptr;
+};
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
 public:
+  using RecoveryChooser = std::function<RecoveryChoice(const RecoveryOffer&)>;
+
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
@@ -62,8 +80,22 @@ public:
   /// The last error shown to the user (empty if none) and the box it is shown in.
   QString lastError() const { return lastError_; }
   QMessageBox* errorBox() const;
-  /// Without interaction (headless export): errors go to stderr, no dialogs or prompts.
-  void setInteractive(bool on) { interactive_ = on; }
+  /// Without interaction (headless export): errors go to stderr, no dialogs or prompts, no autosave.
+  void setInteractive(bool on);
+
+  /// Crash recovery. Autosave writes the unsaved work (scenario, recorded run) at an interval into
+  /// this window's recovery entry and removes it when the window closes (ui/autosave.h).
+  Autosave* autosave() const { return autosave_; }
+  /// At start: offers each entry left by a session that did not exit normally (its lock is free),
+  /// newest first, with a Restore / Discard / Later question. True when one was restored.
+  bool offerRecovery();
+  /// Replaces the question box (tests). The default shows a QMessageBox.
+  void setRecoveryChooser(RecoveryChooser chooser) { recoveryChooser_ = std::move(chooser); }
+  /// Loads recovered work: the scenario as a modified document that keeps its original file, and
+  /// its recorded run as a finished run in the plots, replay bar and exports.
+  void restoreRecoveredWork(const RecoveredWork& work);
+  /// The unsaved work now (nullopt when there is none): what autosave writes.
+  std::optional<RecoveryContent> unsavedWork() const;
 
   /// Writes the run's CSV files (rheo::writeRunOutputs) into dir; the error text or empty.
   QString exportRunData(const QString& dir);
@@ -106,6 +138,9 @@ private:
   void showError(const QString& title, const QString& text);
   QString runLabel() const;
   QString exportFolder() const;
+  RecoveryChoice askAboutRecovery(const RecoveryOffer& offer);
+  /// Identifies the run's data now (generation and how much is recorded).
+  quint64 runRevision() const;
   void rememberExportFolder(const QString& dir) const;
 
   ScenarioDocument* document_ = nullptr;
@@ -129,6 +164,11 @@ private:
   int runCounter_ = 0;
   bool interactive_ = true;
   bool exampleDocument_ = false;
+  Autosave* autosave_ = nullptr;
+  RecoveryChooser recoveryChooser_;
+  std::optional<quint64> exportedRunRevision_;  // the run as last exported: it is saved
+  mutable std::shared_ptr<const RecordedRun> runCopy_;  // autosave's copy of the recording, per revision
+  mutable quint64 runCopyRevision_ = 0;
 };
 
 }  // namespace rheo::ui

@@ -1,6 +1,7 @@
 #pragma once
 // What the simulation worker posts to the GUI thread after a slice: copies only, so the GUI never
 // touches the Simulation the worker is advancing.
+#include "core/recorded_run.h"
 #include "core/recording.h"
 #include "core/simulation.h"
 
@@ -27,6 +28,13 @@ struct RunProgress {
 };
 
 using RunProgressPtr = std::shared_ptr<const RunProgress>;
+
+/// A finished run brought back from a recovery file (SimulationController::loadRecorded).
+struct RecordedRun {
+  Recording recording;
+  RecordedRunInfo info;
+  double wallSeconds = 0.0;  // s, wall time of the original run
+};
 
 }  // namespace rheo::ui
 

@@ -5,7 +5,7 @@
 namespace rheo::ui {
 
 ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent), preview_(buildPlanPreview(scenario_)) {
-  connect(&undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit dirtyChanged(!clean); });
+  connect(&undoStack_, &QUndoStack::cleanChanged, this, [this] { emit dirtyChanged(isDirty()); });
 }
 
 ScenarioDocument::~ScenarioDocument() {
@@ -20,6 +20,7 @@ void ScenarioDocument::edit(const Scenario& next, const QString& description, in
 }
 
 void ScenarioDocument::reset(const Scenario& scenario, const QString& fileName) {
+  recovered_ = false;
   undoStack_.clear();
   fileName_ = fileName;
   setScenario(scenario);
@@ -28,10 +29,19 @@ void ScenarioDocument::reset(const Scenario& scenario, const QString& fileName) 
   emit dirtyChanged(false);
 }
 
+void ScenarioDocument::resetRecovered(const Scenario& scenario, const QString& fileName) {
+  reset(scenario, fileName);
+  recovered_ = true;
+  emit dirtyChanged(true);
+}
+
 void ScenarioDocument::markSaved(const QString& fileName) {
+  const bool wasRecovered = recovered_;
+  recovered_ = false;
   fileName_ = fileName;
   undoStack_.setClean();
   emit fileNameChanged(fileName_);
+  if (wasRecovered) emit dirtyChanged(false);
 }
 
 int ScenarioDocument::newGestureId() {

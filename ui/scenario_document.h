@@ -30,9 +30,14 @@ public:
   void reset(const Scenario& scenario, const QString& fileName);
   /// After a save under fileName: the current state is the clean one.
   void markSaved(const QString& fileName);
+  /// Like reset(), for work brought back after a crash: fileName is where it came from, and the
+  /// document stays modified until it is saved (undoing to the start does not make it clean).
+  void resetRecovered(const Scenario& scenario, const QString& fileName);
 
   QString fileName() const { return fileName_; }
-  bool isDirty() const { return !undoStack_.isClean(); }
+  bool isDirty() const { return recovered_ || !undoStack_.isClean(); }
+  /// Restored from a recovery entry and not saved since.
+  bool isRecovered() const { return recovered_; }
 
   /// A merge id for one drag gesture, different from every earlier one.
   static int newGestureId();
@@ -51,6 +56,7 @@ private:
   PlanPreview preview_;
   QUndoStack undoStack_;
   QString fileName_;
+  bool recovered_ = false;
 };
 
 }  // namespace rheo::ui

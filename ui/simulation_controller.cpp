@@ -25,6 +25,27 @@ SimulationController::~SimulationController() {
 }
 
 void SimulationController::load(const Scenario& scenario) {
+  const quint64 generation = beginGeneration(scenario);
+  const quint64 command = nextCommand();
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, scenario, generation, command] { w->load(scenario, generation, command); },
+      Qt::QueuedConnection);
+  awaitingLoad_ = true;
+  setState(State::Empty);
+}
+
+void SimulationController::loadRecorded(const Scenario& scenario, std::shared_ptr<const RecordedRun> run) {
+  const quint64 generation = beginGeneration(scenario);
+  const quint64 command = nextCommand();
+  QMetaObject::invokeMethod(
+      worker_,
+      [w = worker_, scenario, run = std::move(run), generation, command] { w->loadRecorded(scenario, run, generation, command); },
+      Qt::QueuedConnection);
+  awaitingLoad_ = true;
+  setState(State::Empty);
+}
+
+quint64 SimulationController::beginGeneration(const Scenario& scenario) {
   worker_->requestStop();
   scenario_ = scenario;
   ++generation_;
@@ -34,13 +55,7 @@ void SimulationController::load(const Scenario& scenario) {
   realTimeFactor_ = wallSeconds_ = 0.0;
   steps_ = 0;
   message_.clear();
-  const quint64 generation = generation_;
-  const quint64 command = nextCommand();
-  QMetaObject::invokeMethod(
-      worker_, [w = worker_, scenario, generation, command] { w->load(scenario, generation, command); },
-      Qt::QueuedConnection);
-  awaitingLoad_ = true;
-  setState(State::Empty);
+  return generation_;
 }
 
 void SimulationController::reset() { load(scenario_); }

@@ -54,6 +54,9 @@ public:
   /// A new run of `scenario` at t = 0 (a running run stops). Building happens in the worker; the
   /// recording mirror is cleared now and loaded() follows when the new run is ready.
   void load(const Scenario& scenario);
+  /// A finished run of `scenario` from its recording (crash recovery): loaded() and progressed()
+  /// follow with every sample and frame, then the state is Finished (or Failed). It does not advance.
+  void loadRecorded(const Scenario& scenario, std::shared_ptr<const RecordedRun> run);
   /// The same scenario again from t = 0.
   void reset();
   /// Runs to the end time at the current speed.
@@ -110,6 +113,8 @@ private:
   void onLoadFailed(quint64 generation, const QString& message);
   void setState(State state);
   quint64 nextCommand() { return ++commandSerial_; }
+  /// Stops the current run and clears the mirror for a new generation of `scenario`; returns it.
+  quint64 beginGeneration(const Scenario& scenario);
   bool canAdvance() const;
 
   QThread thread_;

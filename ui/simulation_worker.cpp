@@ -1,5 +1,7 @@
 #include "ui/simulation_worker.h"
 
+#include "core/recorded_run.h"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -29,15 +31,6 @@ void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint6
   // A drag queues a load per mouse move; building all of them would lag behind. Only the newest
   // counts (it is queued after this one).
   if (generation != latestGeneration_.load()) return;
-  timer_.stop();
-  running_ = false;
-  command_ = command;
-  generation_ = generation;
-  postedSamples_ = postedFrames_ = 0;
-  history_.clear();
-  realTimeFactor_ = 0.0;
-  wallSeconds_ = 0.0;
-  engineRate_ = 0.0;
   std::shared_ptr<Simulation> built;
   QString error;
   try {
@@ -45,6 +38,33 @@ void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint6
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
+  install(std::move(built), error, generation, command);
+}
+
+void SimulationWorker::loadRecorded(const Scenario& scenario, const std::shared_ptr<const RecordedRun>& run,
+                                    quint64 generation, quint64 command) {
+  if (generation != latestGeneration_.load()) return;
+  std::shared_ptr<Simulation> built;
+  QString error;
+  try {
+    built = std::make_shared<Simulation>(makeRecordedEngine(scenario, run->recording, run->info));
+  } catch (const std::exception& e) {
+    error = QString::fromStdString(e.what());
+  }
+  install(std::move(built), error, generation, command, run->wallSeconds);
+}
+
+void SimulationWorker::install(std::shared_ptr<Simulation> built, const QString& error, quint64 generation,
+                               quint64 command, double wallSeconds) {
+  timer_.stop();
+  running_ = false;
+  command_ = command;
+  generation_ = generation;
+  postedSamples_ = postedFrames_ = 0;
+  history_.clear();
+  realTimeFactor_ = 0.0;
+  wallSeconds_ = wallSeconds;
+  engineRate_ = 0.0;
   {
     std::lock_guard lock(mutex_);
     simulation_ = std::move(built);

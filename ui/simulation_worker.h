@@ -24,6 +24,9 @@ public:
                    const std::atomic<quint64>& latestGeneration);
 
   void load(const Scenario& scenario, quint64 generation, quint64 command);
+  /// A finished run from a recording (crash recovery): built here like any run, never advanced.
+  void loadRecorded(const Scenario& scenario, const std::shared_ptr<const RecordedRun>& run, quint64 generation,
+                    quint64 command);
   /// Advances until `until` (s; infinity: the end time) at the current speed.
   void play(double until, quint64 command);
   void pause(quint64 command);
@@ -42,6 +45,9 @@ private:
   /// One advanceTo(target) under the lock; updates the cost estimate and the wall clock.
   RunStatus advance(double target);
   void post(bool force, bool targetReached = false);
+  /// Makes `built` the current run of `generation` (nullptr: it failed with `error`) and posts it.
+  void install(std::shared_ptr<Simulation> built, const QString& error, quint64 generation, quint64 command,
+               double wallSeconds = 0.0);
   void restartPacing();
   bool fastest() const { return !(speed_ > 0.0) || speed_ > 1e9; }
   double endTime() const;

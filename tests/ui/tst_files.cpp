@@ -17,6 +17,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProcess>
 #include <QDockWidget>
 #include <QSettings>
 #include <QSlider>
@@ -93,6 +94,53 @@ private slots:
     QVERIFY(!w.lastError().isEmpty());
     QVERIFY(!w.openFile(dir.filePath(QStringLiteral("missing.json"))));
     QCOMPARE(scenarioToJson(doc->scenario()), before);
+  }
+
+  // The window's open path and `rheoshape-cli validate` report a bad file with the same text: the
+  // ScenarioError's message, which names the field.
+  void openErrorsMatchTheCommandLineValidator() {
+    const QString cli = qEnvironmentVariable("RHEOSHAPE_CLI");
+    QVERIFY2(QFileInfo::exists(cli), "RHEOSHAPE_CLI must name the built rheoshape-cli");
+    QByteArray good;
+    {
+      QFile f(sourceScenario(QStringLiteral("default.json")));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      good = f.readAll();
+    }
+    const auto edited = [&good](const char* from, const char* to) {
+      QByteArray text = good;
+      text.replace(from, to);
+      return text;
+    };
+    const std::pair<const char*, QByteArray> cases[] = {
+        {"missing field", edited("\"version\": 1,", "")},
+        {"wrong type", edited("\"c2_Ns_per_m\": 4904", "\"c2_Ns_per_m\": \"lots\"")},
+        {"NaN", edited("\"c2_Ns_per_m\": 4904", "\"c2_Ns_per_m\": NaN")},
+        {"infinite", edited("\"c2_Ns_per_m\": 4904", "\"c2_Ns_per_m\": 1e999")},
+        {"unknown key", edited("\"version\": 1,", "\"version\": 1, \"colour\": \"red\",")},
+        {"not JSON", "this is not a scenario"},
+        {"empty file", ""},
+        {"wrong version", edited("\"version\": 1,", "\"version\": 7,")},
+    };
+    QTemporaryDir dir;
+    MainWindow w;
+    for (const auto& [what, text] : cases) {
+      QVERIFY2(text != good, what);  // the edit applied
+      const QString path = dir.filePath(QStringLiteral("bad.json"));
+      write(path, text);
+      QProcess validate;
+      validate.start(cli, {QStringLiteral("validate"), path});
+      QVERIFY(validate.waitForFinished(30000));
+      QCOMPARE(validate.exitCode(), 2);
+      const QString printed = QString::fromLocal8Bit(validate.readAllStandardError()).trimmed();
+      const QString prefix = path + QStringLiteral(": ");
+      QVERIFY2(printed.startsWith(prefix) && printed.size() > prefix.size(), qPrintable(printed));
+      const QString message = printed.mid(prefix.size());
+      QVERIFY(!w.openFile(path, false));
+      QVERIFY2(w.lastError().contains(message),
+               qPrintable(QStringLiteral("%1: the window says\n%2\nthe CLI says\n%3").arg(QLatin1String(what), w.lastError(), message)));
+      if (w.errorBox()) w.errorBox()->close();
+    }
   }
 
   void openSaveReopenRoundTrips() {
