@@ -355,16 +355,25 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
     const Vec2 stick = -g.stickStiffness * slideT - stickDamping * rateT;  // N, tangential, on the dough
     double pad = gripCommand;  // N, normal load on the fingertip pad
     Vec2 servoTangential = Vec2::Zero();
-    if (g.shapeControl && gripCommand > 0.0) {
-      // The shape servo: a PD pulling the held node back to its original place carried with the hand.
-      // Its normal part changes the pad load, but never below what holds the object with the stick
-      // force (or below the commanded grip when that is less); its tangential part uses only what the
-      // friction cone leaves after the weight and the stick force. The controller limits itself to the
-      // cone, so its clipping is not a slip.
+    const bool attached = g.pad == PadType::Attached;
+    const bool servoing = g.shapeControl && gripCommand > 0.0;
+    Vec2 servo = Vec2::Zero();  // N, the shape servo: a PD pulling the held node to its original place carried with the hand
+    if (servoing) {
       const Vec2 error = y.segment<2>(2 * finger.servoNode) - (hand + finger.servoRest);
       const Vec2 handVelocity = (hand - schedule.handCentre(t - h)) / h;
       const Vec2 errorRate = Vec2(y.segment<2>(vOffset + 2 * finger.servoNode)) - handVelocity;
-      const Vec2 servo = -g.shapeKp * error - g.shapeKd * errorRate;
+      servo = -g.shapeKp * error - g.shapeKd * errorRate;
+    }
+    if (servoing && attached) {
+      // An attached pad pushes and pulls and its attachment carries the weight: the servo alone sets
+      // the contact force, with no squeeze to hold and no cone to respect.
+      pad = -servo.dot(n);
+      servoTangential = servo.dot(tangent) * tangent;
+    } else if (servoing) {
+      // A friction pad: the servo's normal part changes the pad load, but never below what holds the
+      // object with the stick force (or below the commanded grip when that is less); its tangential part
+      // uses only what the friction cone leaves after the weight and the stick force. The controller
+      // limits itself to the cone, so its clipping is not a slip.
       // 2 % above the cone's edge, so that the stick force keeps room to change within one step.
       const double holding = kHoldingMargin * std::sqrt(weight * weight + stick.squaredNorm()) / mu;
       pad = std::max(gripCommand - servo.dot(n), std::min(gripCommand, holding));
@@ -373,11 +382,13 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
       servoTangential = servo.dot(tangent) * tangent;
       if (servoTangential.norm() > std::max(0.0, budget)) servoTangential *= std::max(0.0, budget) / servoTangential.norm();
     }
-    pad = std::max(pad, 0.0);  // a fingertip only pushes
+    if (!attached) pad = std::max(pad, 0.0);  // a friction pad only pushes
     const double capacity = mu * pad;
     Vec2 inPlane = stick;
     bool slip = false;
-    if (capacity < weight) {
+    if (attached) {
+      // Held by the attachment: the stick spring is the pad's grip on its material point, unlimited.
+    } else if (capacity < weight) {
       slip = true;  // the weight alone exceeds the cone: the object slides out of the grip
       inPlane.setZero();
       if (droppedFinger_ < 0) {

@@ -23,16 +23,19 @@
 // - The dough: CoupledDynamics with no arms (the mesh's three-element network alone), integrated by the
 //   implicit StiffIntegrator with the finger forces as constant external loads over each macro step
 //   (a co-simulation with a fixed step, macro_step_s = 1 ms by default).
+// - Pads (GripperSpec::pad). Friction (the default): what is said above. Attached (needle or suction
+//   pads, the paper's firmly attached end effectors, Section 3): the pad pushes and pulls and the
+//   attachment carries the weight, so there is no friction cone and no slip.
 // - Shape control off: N = grip force. On: the fingers also servo the grabbed boundary nodes to their
-//   original positions carried with the hand (a PD, shape_kp / shape_kd, added to the grip force in any
-//   in-plane direction), limited by the friction cone: the pad load N may not fall below what keeps
-//   mu N >= sqrt(W^2 + |F_t|^2) and may not pull (N >= 0), and F_t is clipped to the cone.
-//   What the servo cannot do: a fingertip only pushes, and from lift to lower the pad must press with at
-//   least M g / (3 mu) for the friction to carry the weight. Under that sustained squeeze the
-//   three-element material flows (rate T / c2 per element) whatever the contact points are servoed to, so
-//   the servo only relieves the squeeze where the weight allows (before the lift and after the lower) and
-//   the error at 10 s is about 0.8 of the uncontrolled one, not the paper's "stays small" (Fig. 19b,
-//   obtained there with contacts that can push and pull: Section 3 assumes firmly attached end effectors).
+//   original positions carried with the hand (a PD, shape_kp / shape_kd).
+//   - Attached pads: the servo alone sets the contact force, in any direction, with no squeeze.
+//   - Friction pads: the servo is added to the grip force in any in-plane direction, limited by the
+//     friction cone: the pad load N may not fall below what keeps mu N >= sqrt(W^2 + |F_t|^2) and may not
+//     pull (N >= 0), and F_t is clipped to the cone. From lift to lower the pad must press with at least
+//     M g / (3 mu), and under that sustained squeeze the three-element material flows (rate T / c2 per
+//     element) whatever the contact points are servoed to. The servo only relieves the squeeze where the
+//     weight allows (before the lift and after the lower): the error at 10 s is about 0.8 of the
+//     uncontrolled one. The paper's Fig. 19b (the shape preserved) needs attached pads.
 // - Shape error (Sample::rmsError): RMS over ALL boundary nodes of the distance to the original boundary
 //   polygon carried with the object's pose (centroid and best-fit rotation of rest to current nodes).
 #include "core/simulation.h"

@@ -558,11 +558,17 @@ void readIntegrator(const Json& v, const std::string& path, IntegratorSpec& i) {
 }
 
 void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
-  const Section s(v, path, {"friction_coefficient", "grip_force_N", "gravity_m_per_s2", "fingertip_radius_m",
+  const Section s(v, path, {"pad", "friction_coefficient", "grip_force_N", "gravity_m_per_s2", "fingertip_radius_m",
                             "shape_control", "pick_position_m", "place_position_m", "duration_s", "open_radius_m",
                             "waypoints_m", "approach_s", "close_s", "squeeze_s", "lift_s", "carry_s", "lower_s",
                             "open_s", "walls_m", "penetration_tolerance_m", "shape_kp_N_per_m",
                             "shape_kd_Ns_per_m", "stick_stiffness_N_per_m", "macro_step_s"});
+  if (const Json* pad = s.find("pad")) {
+    const std::string name = toText(*pad, s.path("pad"));
+    if (name == "friction") g.pad = PadType::Friction;
+    else if (name == "attached") g.pad = PadType::Attached;
+    else fail(s.path("pad"), "unknown pad " + quoteText(name) + " (known pads: friction, attached)");
+  }
   s.number("friction_coefficient", g.frictionCoefficient);
   s.number("grip_force_N", g.gripForce);
   s.number("gravity_m_per_s2", g.gravity);
@@ -1001,6 +1007,7 @@ Json scenarioDocument(const Scenario& s, const std::string& meshFile) {
   gripper["grip_force_N"] = g.gripForce;
   gripper["gravity_m_per_s2"] = g.gravity;
   gripper["fingertip_radius_m"] = g.fingertipRadius;
+  gripper["pad"] = g.pad == PadType::Attached ? "attached" : "friction";
   gripper["shape_control"] = g.shapeControl;
   gripper["pick_position_m"] = vec2ToJson(g.pickPosition);
   gripper["place_position_m"] = vec2ToJson(g.placePosition);

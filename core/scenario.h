@@ -88,7 +88,13 @@ inline std::vector<TrayWall> defaultTrayWalls() {
 /// (fingers move in until they touch), squeeze (grip force ramps to grip_force_N), lift (the weight passes
 /// from the table to the fingertips), carry (the hand follows pick -> waypoints -> place, lifted above the
 /// tray walls), lower (the weight goes back to the table), open (grip released, fingers open); then rest.
+/// How a fingertip holds the dough. Friction: it only pushes, and mu N at each pad carries the weight
+/// (slip when it cannot). Attached: needle or suction pads, the paper's "firmly attached" end effectors
+/// (Section 3): they push and pull, and the attachment carries the weight, so nothing slips.
+enum class PadType { Friction, Attached };
+
 struct GripperSpec {
+  PadType pad = PadType::Friction;
   double frictionCoefficient = 1.6;  // mu between fingertip and dough
   double gripForce = 1.78;           // N per finger, f_n = M g / (3 mu)
   double gravity = 9.81;             // m/s^2, normal to the plane

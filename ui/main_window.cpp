@@ -358,8 +358,10 @@ void MainWindow::rebuildSceneContent() {
 
 QString MainWindow::runLabel() const {
   const Scenario& s = controller_->scenario();
-  if (s.type == ScenarioType::PickAndPlace)
-    return s.gripper.shapeControl ? tr("pick and place, shape control on") : tr("pick and place, shape control off");
+  if (s.type == ScenarioType::PickAndPlace) {
+    const QString pads = s.gripper.pad == PadType::Attached ? tr(", attached pads") : QString();
+    return (s.gripper.shapeControl ? tr("pick and place, shape control on") : tr("pick and place, shape control off")) + pads;
+  }
   const int count = s.actuators.nodes.empty() ? s.actuators.count : static_cast<int>(s.actuators.nodes.size());
   QString label = tr("%1 act. %2").arg(count).arg(presetName(presetOf(s.target)).toLower());
   if (s.controller.robust.enabled) label += tr(" robust");

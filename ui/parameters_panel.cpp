@@ -208,6 +208,20 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
 
   // Gripper (Set 2).
   QFormLayout* gripper = group(tr("Gripper (pick and place)"));
+  auto* pad = new QComboBox(content);
+  pad->setObjectName(QStringLiteral("gripperPad"));
+  pad->addItem(tr("Friction"), int(PadType::Friction));
+  pad->addItem(tr("Attached"), int(PadType::Attached));
+  pad->setToolTip(tr("Friction: the pads only push, and \u03bc N carries the weight (they can slip).\n"
+                     "Attached: needle or suction pads, the paper's firmly attached end effectors: they push and "
+                     "pull, and the attachment carries the weight."));
+  connect(pad, &QComboBox::activated, this, [this, pad](int index) {
+    Scenario next = scenario_;
+    next.gripper.pad = static_cast<PadType>(pad->itemData(index).toInt());
+    edit(next, tr("Change fingertip pads"), -1);
+  });
+  refreshers_.push_back([pad](const Scenario& s) { pad->setCurrentIndex(pad->findData(int(s.gripper.pad))); });
+  gripper->addRow(tr("Fingertip pads"), pad);
   addQuantity(gripper, QStringLiteral("mu"), tr("Friction coefficient \u03bc"), {}, 0.0, 100.0, 0.1, {},
               [](Scenario& s) -> double& { return s.gripper.frictionCoefficient; });
   addQuantity(gripper, QStringLiteral("gripForce"), tr("Grip force per finger"), QStringLiteral("N"), 0.0, 1e6, 0.1,

@@ -1,6 +1,6 @@
 // Pick and place with the three-finger gripper (paper Set 2, issue 4): the friction budget and slip,
 // action and reaction, no penetration, walls that stop fingers, the shape error with the shape servo off
-// and on, and the smallest grip force that holds.
+// and on (attached pads, as the paper assumes, and friction pads), and the smallest grip force that holds.
 #include "core/gripper_path.h"
 #include "core/pick_and_place.h"
 
@@ -13,9 +13,12 @@ using namespace rheo;
 
 namespace {
 
+Scenario bundled(const std::string& file) {
+  return loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + file);
+}
+
 Scenario paperSet2(bool shapeControl, double gripForce = 1.78) {
-  Scenario s = loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set2-shape-") +
-                            (shapeControl ? "on" : "off") + ".json");
+  Scenario s = bundled(shapeControl ? "paper-set2-shape-on.json" : "paper-set2-shape-off.json");
   s.gripper.gripForce = gripForce;
   return s;
 }
@@ -42,16 +45,22 @@ double rmsAt(const PickAndPlaceEngine& e, double t) {
 
 class TestPickAndPlace : public QObject {
   Q_OBJECT
-  std::unique_ptr<PickAndPlaceEngine> off, on;  // the two bundled paper runs, shared by several tests
+  // The two bundled paper runs and the shape servo with friction pads, shared by several tests.
+  std::unique_ptr<PickAndPlaceEngine> off, on, onFriction;
 
 private slots:
   void initTestCase() {
     off = runToEnd(paperSet2(false));
     on = runToEnd(paperSet2(true));
+    onFriction = runToEnd(bundled("set2-shape-on-friction-pads.json"));
     QVERIFY(off->status() == RunStatus::Finished);
     QVERIFY(on->status() == RunStatus::Finished);
-    qInfo("shape error at 10 s: off %.4g m, on %.4g m", off->recording().samples.back().rmsError,
-          on->recording().samples.back().rmsError);
+    QVERIFY(onFriction->status() == RunStatus::Finished);
+    QVERIFY(off->scenario().gripper.pad == PadType::Friction && on->scenario().gripper.pad == PadType::Attached);
+    QVERIFY(onFriction->scenario().gripper.pad == PadType::Friction && onFriction->scenario().gripper.shapeControl);
+    qInfo("shape error at 10 s: off %.4g m, on (attached pads) %.4g m, on (friction pads) %.4g m",
+          off->recording().samples.back().rmsError, on->recording().samples.back().rmsError,
+          onFriction->recording().samples.back().rmsError);
   }
 
   // The paper's object: 145 nodes of 6 g = 0.87 kg; its f_n = 1.78 N is M g / (3 mu) to three digits.
@@ -157,12 +166,43 @@ private slots:
     for (size_t k = 1; k < std::size(times); ++k) QVERIFY(rmsAt(*off, times[k]) > rmsAt(*off, times[k - 1]));
     const double offEnd = off->recording().samples.back().rmsError, onEnd = on->recording().samples.back().rmsError;
     QVERIFY(offEnd > 1e-3);
-    QVERIFY(onEnd < offEnd);  // the servo relieves the squeeze wherever the weight allows
-    // The issue asks for at least 5 times smaller. Not reached: a fingertip can only push, and carrying
-    // the weight needs N >= M g / (3 mu) on the dough through the lift, carry and lower, under which the
-    // three-element material flows at T / c2 whatever the servo does (see the report).
-    QEXPECT_FAIL("", "unilateral fingertips at the holding force cannot stop the creep; see core/pick_and_place.h", Continue);
-    QVERIFY(5.0 * onEnd <= offEnd);
+    // On (attached pads): the servo holds the contacts on the original shape carried with the hand.
+    QVERIFY2(5.0 * onEnd <= offEnd, qPrintable(QString("on %1 m, off %2 m").arg(onEnd).arg(offEnd)));
+    for (const Sample& sample : on->recording().samples) QVERIFY(sample.rmsError <= offEnd / 5.0);
+  }
+
+  // Friction pads cannot do the same: carrying the weight needs N >= M g / (3 mu) at every pad from lift
+  // to lower, and under that sustained squeeze the three-element material flows (T / c2 per element)
+  // whatever the contacts are servoed to. The servo only relieves the squeeze where the weight allows.
+  void frictionPadsCannotStopTheCreep() {
+    const double offEnd = off->recording().samples.back().rmsError;
+    const double onEnd = onFriction->recording().samples.back().rmsError;
+    QVERIFY(onEnd < offEnd);
+    QVERIFY(!onFriction->statistics().slipped);
+    const double holding = formulaGrip(*onFriction);
+    int carried = 0;
+    for (const Sample& sample : onFriction->recording().samples) {
+      if (sample.t < 4.0 || sample.t > 6.0) continue;  // the carry: the whole weight on the pads
+      for (const FingerSample& f : sample.fingers) QVERIFY(f.normal >= 0.99 * holding);
+      ++carried;
+    }
+    QVERIFY(carried > 100);
+    qInfo("friction pads with the servo: %.3g of the uncontrolled error at 10 s", onEnd / offEnd);
+  }
+
+  // Attached pads carry the weight by the attachment: with hardly any friction and with a weak squeeze
+  // nothing slips.
+  void attachedPadsNeedNoFriction() {
+    Scenario s = paperSet2(true);
+    s.gripper.frictionCoefficient = 0.05;
+    const auto e = runToEnd(s);
+    QVERIFY(e->status() == RunStatus::Finished);
+    QVERIFY(!e->statistics().slipped);
+    QVERIFY(e->recording().samples.back().rmsError <= off->recording().samples.back().rmsError / 5.0);
+    Scenario friction = s;
+    friction.gripper.pad = PadType::Friction;
+    const auto f = runToEnd(friction);
+    QVERIFY(f->statistics().slipped);  // the same gripper with friction pads drops it
   }
 
   // A tray whose right wall is closer than the open fingers: opening at the place, finger 0 (pointing

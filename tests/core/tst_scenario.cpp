@@ -114,6 +114,7 @@ void compareScenarios(const Scenario& a, const Scenario& b) {
   QVERIFY(i.tEnd == j.tEnd && i.samplePeriod == j.samplePeriod && i.framePeriod == j.framePeriod);
   QVERIFY(i.relTol == j.relTol && i.absTolPosition == j.absTolPosition && i.maxStep == j.maxStep);
   const GripperSpec &g = a.gripper, &h = b.gripper;
+  QVERIFY(g.pad == h.pad);
   QVERIFY(g.frictionCoefficient == h.frictionCoefficient && g.gripForce == h.gripForce && g.gravity == h.gravity);
   QVERIFY(g.fingertipRadius == h.fingertipRadius);
   QCOMPARE(g.shapeControl, h.shapeControl);
@@ -167,7 +168,7 @@ Scenario everyFieldChanged() {
   s.planner.tolerance = 1e-10;
   s.integrator = IntegratorSpec{20.0, 0.02, 0.1, 1e-7, 1e-10, 0.25};
   s.gripper.frictionCoefficient = 1.2, s.gripper.gripForce = 2.5, s.gripper.gravity = 9.80665;
-  s.gripper.fingertipRadius = 0.01, s.gripper.shapeControl = true;
+  s.gripper.fingertipRadius = 0.01, s.gripper.shapeControl = true, s.gripper.pad = PadType::Attached;
   s.gripper.pickPosition = Vec2(0.1, -0.05), s.gripper.placePosition = Vec2(-0.2, 0.3), s.gripper.duration = 12.0;
   s.gripper.openRadius = 0.07;
   s.gripper.waypoints = {Vec2(0.05, 0.1), Vec2(-0.1, 0.2)};
@@ -300,7 +301,7 @@ private slots:
     QTest::newRow("IntegratorSpec") << qulonglong(sizeof(IntegratorSpec)) << 6 * d;
     QTest::newRow("TrayWall") << qulonglong(sizeof(TrayWall)) << 2 * v;
     QTest::newRow("GripperSpec") << qulonglong(sizeof(GripperSpec))
-                                 << 4 * d + v /* bool, padded */ + 2 * v + 2 * d /* duration, open radius */ +
+                                 << d /* pad, padded */ + 4 * d + d /* bool, padded to the Vec2 */ + 2 * v + 2 * d /* duration, open radius */ +
                                         vec /* waypoints */ + 7 * d /* phases */ + vec /* walls */ + 5 * d;
     QTest::newRow("MeshSpec") << qulonglong(sizeof(MeshSpec)) << d /* int, padded */ + vec + str;
     QTest::newRow("ActuatorSpec") << qulonglong(sizeof(ActuatorSpec))
@@ -501,6 +502,8 @@ private slots:
     row("zero planner tolerance", doc(R"("planner": {"tolerance": 0})"), "planner.tolerance", "(0, 1e-2]");
     // Gripper.
     row("zero friction", doc(R"("gripper": {"friction_coefficient": 0})"), "gripper.friction_coefficient", "must be > 0");
+    row("unknown pad", doc(R"("gripper": {"pad": "velcro"})"), "gripper.pad", "unknown pad \"velcro\" (known pads: friction, attached)");
+    row("pad not a string", doc(R"("gripper": {"pad": 1})"), "gripper.pad", "expected a string");
     row("negative grip", doc(R"("gripper": {"grip_force_N": -1})"), "gripper.grip_force_N", "must be >= 0");
     row("zero duration", doc(R"("gripper": {"duration_s": 0})"), "gripper.duration_s", "(0, 1e5] s");
     row("zero fingertip", doc(R"("gripper": {"fingertip_radius_m": 0})"), "gripper.fingertip_radius_m", "must be > 0");

@@ -9,17 +9,20 @@
 #include "ui/main_window.h"
 #include "ui/plots_panel.h"
 #include "ui/replay_bar.h"
+#include "ui/scenario_document.h"
 #include "ui/scene_painter.h"
 #include "ui/scene_view.h"
 #include "ui/simulation_controller.h"
 #include "ui/time_series_plot.h"
 
+#include <QComboBox>
 #include <QDir>
 #include <QFile>
 #include <QImage>
 #include <QPainter>
 #include <QSlider>
 #include <QTemporaryDir>
+#include <QUndoStack>
 #include <QtTest>
 #include <algorithm>
 #include <cmath>
@@ -237,6 +240,26 @@ private slots:
     QCoreApplication::setApplicationName(QStringLiteral("tst_pick_and_place_view"));
   }
 
+  // The fingertip pads are chosen on the parameters panel: one undoable edit of the document.
+  void padsAreChosenOnTheParametersPanel() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(scenarioPath("paper-set2-shape-off.json"), false));
+    auto* pads = w.findChild<QComboBox*>(QStringLiteral("gripperPad"));
+    QVERIFY(pads);
+    QCOMPARE(pads->currentData().toInt(), int(PadType::Friction));
+    const int attached = pads->findData(int(PadType::Attached));
+    QVERIFY(attached >= 0);
+    pads->setCurrentIndex(attached);
+    emit pads->activated(attached);
+    QVERIFY(w.document()->scenario().gripper.pad == PadType::Attached);
+    QVERIFY(w.document()->isDirty());
+    w.document()->undoStack()->undo();
+    QVERIFY(w.document()->scenario().gripper.pad == PadType::Friction);
+    QCOMPARE(pads->currentData().toInt(), int(PadType::Friction));  // the panel follows the document
+  }
+
   void carryIsDrawnPlottedReplayedAndExported() {
     MainWindow w;
     w.resize(1500, 950);
@@ -246,7 +269,7 @@ private slots:
     const SceneContent shapingContent = w.sceneView()->content();  // for the checks' failing cases
     QVERIFY(!shapingContent.hasWorkCell);
 
-    const QString file = scenarioPath("paper-set2-shape-on.json");
+    const QString file = scenarioPath("set2-shape-on-friction-pads.json");
     const Scenario scenario = loadScenario(QFile::encodeName(file).toStdString());
     const GripperSpec& g = scenario.gripper;
     QVERIFY(w.openFile(file, false));
@@ -389,7 +412,7 @@ private slots:
   void aWeakGripIsDrawnSlipping() {
     // 0.8 f_n: mu N < M g / 3 during the lift, the fingers slip and the object slides out (about 3.2 s).
     Scenario scenario =
-        loadScenario(QFile::encodeName(scenarioPath("paper-set2-shape-on.json")).toStdString());
+        loadScenario(QFile::encodeName(scenarioPath("set2-shape-on-friction-pads.json")).toStdString());
     scenario.gripper.gripForce *= 0.8;
     QTemporaryDir dir;
     const QString file = dir.filePath(QStringLiteral("weak-grip.json"));
