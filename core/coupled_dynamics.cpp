@@ -389,7 +389,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       }
     }
   }
-  // J still holds this object's pattern when it is the matrix of the previous call (CVODE's copy is).
+  // J still holds this object's pattern when it is the matrix of the previous call (StiffIntegrator's is).
   const bool samePattern = Jout.rows() == size_ && Jout.cols() == size_ && Jout.isCompressed() &&
                            Jout.nonZeros() == jacobianNonZeros_ && jacobianSlot_.size() == t.size();
   if (!samePattern) {

@@ -91,7 +91,8 @@ public:
 private:
   void need(std::size_t n, const char* what) {
     if (n > left())
-      throw RecordingFormatError("recording: truncated at byte " + std::to_string(in_.size()) + " while reading " + what);
+      throw RecordingFormatError("recording: truncated: " + std::string(what) + " at byte " + std::to_string(pos_) +
+                                 " needs " + std::to_string(n) + " bytes, the file has " + std::to_string(in_.size()));
   }
   std::uint64_t little(int n, const char* what) {
     const std::string_view b = bytes(static_cast<std::size_t>(n), what);

@@ -29,6 +29,7 @@ ReducedNewtonSolver::ReducedNewtonSolver(int n) : n_(n), klu_(std::make_unique<K
 ReducedNewtonSolver::~ReducedNewtonSolver() = default;
 
 bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& A) {
+  nonZeros_ = -1;  // until the analysis is complete
   const std::int64_t n = n_, total = A.rows(), m = total - 2 * n;
   if (A.cols() != total || m < 0 || !A.isCompressed()) return false;
   xIdentity_.assign(n, -1);
@@ -71,6 +72,8 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& A) {
     }
   for (std::int64_t i = 0; i < n; ++i)
     if (xIdentity_[i] < 0 || xGamma_[i] < 0) return false;
+  for (std::int64_t k = 0; k < m; ++k)
+    if (diagonal[k] < 0) return false;  // CVODE stores the whole diagonal of I - gamma J
 
   // K's pattern: A_vv, A_vx, the diagonal, and the couplings through each internal state.
   std::vector<std::vector<int>> rowsOfColumn(n);
@@ -95,10 +98,8 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& A) {
   kOfVv_.clear();
   kOfVx_.clear();
   kOfCoupling_.clear();
-  kDiagonal_.clear();
   for (const Entry& e : vv_) kOfVv_.push_back(kPosition(e.row, e.col));
   for (const Entry& e : vx_) kOfVx_.push_back(kPosition(e.row, e.col));
-  for (int i = 0; i < n; ++i) kDiagonal_.push_back(kPosition(i, i));
   for (std::int64_t k = 0; k < m; ++k) {
     InternalState& s = states_[k];
     s.diagonal = diagonal[k];
@@ -147,7 +148,7 @@ bool ReducedNewtonSolver::setup(const Eigen::Map<const Sparse>& A) {
     msvValue_[jj] = (msv_[jj].sx >= 0 ? gamma_ * a_[msv_[jj].sx] : 0.0) + (msv_[jj].sv >= 0 ? a_[msv_[jj].sv] : 0.0);
   for (size_t k = 0; k < states_.size(); ++k) {
     const InternalState& s = states_[k];
-    dInv_[k] = s.diagonal >= 0 ? 1.0 / a_[s.diagonal] : 1.0;
+    dInv_[k] = 1.0 / a_[s.diagonal];
     const int width = s.msvEnd - s.msvBegin;
     for (int ii = s.begin; ii < s.end; ++ii) {
       const double w = a_[vs_[ii].a] * dInv_[k];

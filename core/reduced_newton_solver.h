@@ -46,7 +46,7 @@ private:
     int begin, end;       // its A_vs entries in vs_
     int msvBegin, msvEnd; // its merged row of gamma A_sx + A_sv in msv_ (one per velocity column)
     int kBegin;           // (end - begin) x (msvEnd - msvBegin) positions in K, row-major, in kOfCoupling_
-    std::int64_t diagonal;  // position of A_ss(k, k), or -1 (then A_ss(k, k) = 1)
+    std::int64_t diagonal;  // position of A_ss(k, k)
   };
   struct MsvEntry {
     int col;
@@ -62,10 +62,9 @@ private:
   std::vector<std::int64_t> xGamma_;     // positions of A_xv(i, i)
   std::vector<std::int64_t> mustBeZero_; // any other x-row or off-diagonal s-s entry
   std::vector<Entry> vv_, vx_, vs_;      // row/col within blocks: vv (i, j), vx (i, j), vs (i, k)
-  std::vector<Entry> sx_;                // (k, j)
   std::vector<MsvEntry> msv_;
   std::vector<InternalState> states_;
-  std::vector<int> kOfVv_, kOfVx_, kOfCoupling_, kDiagonal_;  // positions in K's values
+  std::vector<int> kOfVv_, kOfVx_, kOfCoupling_;  // positions in K's values
 
   // K in CSC (int indices for KLU) and its factorisation.
   std::vector<int> kp_, ki_;

@@ -83,16 +83,16 @@ inline std::vector<TrayWall> defaultTrayWalls() {
           {Vec2(0.225, -0.085), Vec2(0.375, -0.075)}, {Vec2(0.225, 0.075), Vec2(0.375, 0.085)}};
 }
 
-/// Three-finger gripper pick-and-place (paper Set 2); filled only for ScenarioType::PickAndPlace.
-/// Phases in this order, each lasting its time: approach (the open hand descends over the object), close
-/// (fingers move in until they touch), squeeze (grip force ramps to grip_force_N), lift (the weight passes
-/// from the table to the fingertips), carry (the hand follows pick -> waypoints -> place, lifted above the
-/// tray walls), lower (the weight goes back to the table), open (grip released, fingers open); then rest.
 /// How a fingertip holds the dough. Friction: it only pushes, and mu N at each pad carries the weight
 /// (slip when it cannot). Attached: needle or suction pads, the paper's "firmly attached" end effectors
 /// (Section 3): they push and pull, and the attachment carries the weight, so nothing slips.
 enum class PadType { Friction, Attached };
 
+/// Three-finger gripper pick-and-place (paper Set 2); filled only for ScenarioType::PickAndPlace.
+/// Phases in this order, each lasting its time: approach (the open hand descends over the object), close
+/// (fingers move in until they touch), squeeze (grip force ramps to grip_force_N), lift (the weight passes
+/// from the table to the fingertips), carry (the hand follows pick -> waypoints -> place, lifted above the
+/// tray walls), lower (the weight goes back to the table), open (grip released, fingers open); then rest.
 struct GripperSpec {
   PadType pad = PadType::Friction;
   double frictionCoefficient = 1.6;  // mu between fingertip and dough

@@ -145,7 +145,7 @@ private:
   std::vector<Vec2> heldAcceleration;      // m/s^2, per contact, at the sample
   std::vector<Vec2> boundary;              // m, scratch
 
-  void recordAt(double t, bool frameToo);
+  bool recordAt(double t, bool frameToo);
   void record(double t, const Eigen::VectorXd& y, bool frameToo);
   bool checkState();
 };
@@ -296,10 +296,11 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   record(0.0, sampleState, true);
 }
 
-void ShapingEngine::recordAt(double t, bool frameToo) {
+bool ShapingEngine::recordAt(double t, bool frameToo) {
   if (!polynomialCurrent) polynomialCurrent = integrator->localPolynomial(polynomial);
+  if (!polynomialCurrent) return false;
   if (frameToo) {
-    integrator->interpolate(t, sampleState);  // a frame draws tensions: the whole state
+    if (!integrator->interpolate(t, sampleState)) return false;  // a frame draws tensions: the whole state
   } else {
     polynomial.values(t, componentValues);
     for (size_t j = 0; j < polynomial.components.size(); ++j)
@@ -308,6 +309,7 @@ void ShapingEngine::recordAt(double t, bool frameToo) {
   for (size_t c = 0; c < contacts_.size(); ++c)
     heldAcceleration[c] = Vec2(polynomial.rate(heldVelocityColumn[c], t), polynomial.rate(heldVelocityColumn[c] + 1, t));
   record(t, sampleState, frameToo);
+  return true;
 }
 
 void ShapingEngine::record(double t, const Eigen::VectorXd& y, bool frameToo) {
@@ -411,7 +413,11 @@ RunStatus ShapingEngine::advanceTo(double tRequested) {
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
     const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod;
     if (frame) ++frameIndex;
-    recordAt(t_, frame);
+    if (!recordAt(t_, frame)) {
+      status_ = RunStatus::Diverged;
+      message_ = "the integrator could not interpolate its last step at t = " + fmt(t_, 6) + " s";
+      return status_;
+    }
   }
   if (t_ >= is.tEnd - 1e-9 * is.samplePeriod) status_ = RunStatus::Finished;
   else status_ = RunStatus::Ready;

@@ -186,6 +186,8 @@ std::vector<StaleRecoveryEntry> RecoveryStore::findStale() const {
   const QDir root(root_);
   for (const QFileInfo& info : root.entryInfoList(QDir::Dirs | QDir::NoDotAndDotDot)) {
     if (info.fileName() == id_) continue;
+    // Only folders named like an entry: a recovery folder pointed at a shared place keeps its other folders.
+    if (QUuid::fromString(info.fileName()).isNull()) continue;
     auto lock = lockFor(info.absoluteFilePath());
     if (!lock->tryLock(0)) continue;  // its instance is running
     const QFileInfo entry(QDir(info.absoluteFilePath()).filePath(kEntryFile));

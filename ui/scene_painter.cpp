@@ -311,7 +311,8 @@ void paintFingers(QPainter& p, const SceneContent& content, const ViewTransform&
 }
 
 // The force each fingertip exerts on the object, as an arrow from the fingertip's rim along the force.
-// The force is mostly the pad's normal push, so the rim point along it is where the finger touches.
+// For a friction pad the force is mostly its normal push, so the rim point along it is where the finger
+// touches; an attached pad may pull, and its arrow then starts on the far side of the fingertip.
 void paintFingerForces(QPainter& p, const SceneContent& content, const ViewTransform& view) {
   const std::size_t count = std::min(content.fingers.size(), content.fingerForces.size());
   p.setPen(cosmeticPen(kForceArrowColor, 2.2));

@@ -139,8 +139,8 @@ private slots:
     QVERIFY(Eigen::MatrixXd(fresh).cwiseAbs().maxCoeff() > 0.0);
   }
 
-  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J,
-  // for each gamma in turn (the later setups refactor with the first pivot order).
+  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J, after
+  // factorisations from scratch and refactorisations with an earlier pivot order alike.
   void reducedNewtonSolveSolvesTheWholeSystem_data() { jacobianAgainstFiniteDifferences_data(); }
   void reducedNewtonSolveSolvesTheWholeSystem() {
     QFETCH(bool, mismatch);
@@ -152,10 +152,15 @@ private slots:
     ReducedNewtonSolver solver(2 * dyn.nodeCount());
     std::mt19937 rng(5);
     std::normal_distribution<double> g;
-    for (double gamma : {1e-6, 3e-3, 1e-4}) {
+    // 1e-6 and 3e-3 factor from scratch (gamma moved by more than 10x); 5e-3 refactors with the pivot
+    // order of 3e-3; the last two use a second Jacobian at new values, refactored, then from scratch.
+    SparseMatrix J2;
+    QCOMPARE(dyn.jacobian(perturbedState(dyn, 4).data(), J2), 0);
+    const std::pair<double, const SparseMatrix*> setups[] = {{1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}};
+    for (const auto& [gamma, jacobian] : setups) {
       SparseMatrix I(dyn.size(), dyn.size());
       I.setIdentity();
-      SparseMatrix A = I - gamma * J;
+      SparseMatrix A = I - gamma * *jacobian;
       A.makeCompressed();
       QVERIFY(solver.setup(Eigen::Map<const SparseMatrix>(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(),
                                                           A.innerIndexPtr(), A.valuePtr())));

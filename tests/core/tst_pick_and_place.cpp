@@ -72,7 +72,7 @@ private slots:
 
   void formulaGripHolds() {
     QVERIFY2(!off->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo off");
-    QVERIFY2(!on->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo on");
+    QVERIFY2(!onFriction->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo on");
     // The weight was really on the fingertips: each transmitted M g / 3 of friction during the carry.
     const double W = off->objectMass() * off->scenario().gripper.gravity / 3.0;
     bool carried = false;
@@ -180,25 +180,32 @@ private slots:
     QVERIFY(onEnd < offEnd);
     QVERIFY(!onFriction->statistics().slipped);
     const double holding = formulaGrip(*onFriction);
+    const GripperSpec& g = onFriction->scenario().gripper;
+    const double carryStart = g.approachTime + g.closeTime + g.squeezeTime + g.liftTime;
     int carried = 0;
     for (const Sample& sample : onFriction->recording().samples) {
-      if (sample.t < 4.0 || sample.t > 6.0) continue;  // the carry: the whole weight on the pads
+      // The carry: the whole weight on the pads.
+      if (sample.t < carryStart || sample.t > carryStart + g.carryTime) continue;
       for (const FingerSample& f : sample.fingers) QVERIFY(f.normal >= 0.99 * holding);
       ++carried;
     }
-    QVERIFY(carried > 100);
+    QVERIFY(carried > 300);
     qInfo("friction pads with the servo: %.3g of the uncontrolled error at 10 s", onEnd / offEnd);
   }
 
-  // Attached pads carry the weight by the attachment: with hardly any friction and with a weak squeeze
-  // nothing slips.
+  // Attached pads carry the weight by the attachment: with hardly any friction the run finishes, where
+  // the same gripper with friction pads drops the object.
   void attachedPadsNeedNoFriction() {
     Scenario s = paperSet2(true);
     s.gripper.frictionCoefficient = 0.05;
     const auto e = runToEnd(s);
-    QVERIFY(e->status() == RunStatus::Finished);
-    QVERIFY(!e->statistics().slipped);
+    QVERIFY2(e->status() == RunStatus::Finished, e->message().c_str());
     QVERIFY(e->recording().samples.back().rmsError <= off->recording().samples.back().rmsError / 5.0);
+    // The pads did carry the weight: M g / 3 each through the carry.
+    const double W = e->objectMass() * s.gripper.gravity / 3.0;
+    for (const Sample& sample : e->recording().samples)
+      if (sample.t > 4.0 && sample.t < 6.0)
+        for (const FingerSample& f : sample.fingers) QVERIFY(f.tangential >= W);
     Scenario friction = s;
     friction.gripper.pad = PadType::Friction;
     const auto f = runToEnd(friction);

@@ -69,10 +69,12 @@ void compareRecordings(const Recording& a, const Recording& b) {
     }
     QCOMPARE(x.fingers.size(), y.fingers.size());
     for (std::size_t f = 0; f < x.fingers.size(); ++f) {
-      QCOMPARE(x.fingers[f].position, y.fingers[f].position);
-      QCOMPARE(x.fingers[f].force, y.fingers[f].force);
-      QCOMPARE(x.fingers[f].normal, y.fingers[f].normal);
-      QCOMPARE(x.fingers[f].tangential, y.fingers[f].tangential);
+      for (int k = 0; k < 2; ++k) {
+        QVERIFY(sameBits(x.fingers[f].position[k], y.fingers[f].position[k]));
+        QVERIFY(sameBits(x.fingers[f].force[k], y.fingers[f].force[k]));
+      }
+      QVERIFY(sameBits(x.fingers[f].normal, y.fingers[f].normal));
+      QVERIFY(sameBits(x.fingers[f].tangential, y.fingers[f].tangential));
       QCOMPARE(x.fingers[f].slip, y.fingers[f].slip);
     }
   }

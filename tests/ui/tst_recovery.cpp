@@ -30,6 +30,10 @@ using namespace rheo;
 using namespace rheo::ui;
 
 namespace {
+
+// Entry folders are named by a UUID; other folders in the recovery folder are not the store's.
+const QString kCrashedId = QStringLiteral("0b7e2a51-3c1d-4f7a-9a52-6e1f0c8d2b10");
+const QString kJunkId = QStringLiteral("5d0c9f3e-8a24-4b6e-b1f7-2c93e4a0d6f8");
 QString executable() {
   const QString fromEnvironment = qEnvironmentVariable("RHEOSHAPE_GUI");
   if (!fromEnvironment.isEmpty()) return fromEnvironment;
@@ -233,13 +237,13 @@ private slots:
 
   void discardDeletesAndLaterKeeps() {
     const QString root = freshRoot();
-    const QString stale = QDir(root).filePath(QStringLiteral("crashed"));
+    const QString stale = QDir(root).filePath(kCrashedId);
     {
       MainWindow crashed;
       makeDirtyAndSave(crashed, 24);
       copyAsStale(crashed.autosave()->store().directory(), stale);
     }
-    QCOMPARE(entries(root), QStringList{QStringLiteral("crashed")});
+    QCOMPARE(entries(root), QStringList{kCrashedId});
 
     for (RecoveryChoice choice : {RecoveryChoice::Later, RecoveryChoice::Later, RecoveryChoice::Discard}) {
       MainWindow w;
@@ -275,7 +279,7 @@ private slots:
 
   void unreadableEntryCanOnlyBeDiscarded() {
     const QString root = freshRoot();
-    const QString junk = QDir(root).filePath(QStringLiteral("junk"));
+    const QString junk = QDir(root).filePath(kJunkId);
     QVERIFY(QDir().mkpath(junk));
     {
       QFile f(QDir(junk).filePath(QStringLiteral("entry.json")));
@@ -291,6 +295,28 @@ private slots:
     QVERIFY(!w.offerRecovery());
     QVERIFY2(text.contains(QStringLiteral("cannot be read")), qPrintable(text));
     QCOMPARE(entries(root), QStringList());
+  }
+
+  // A recovery folder that also holds other folders (RHEOSHAPE_RECOVERY_DIR pointed at a shared place):
+  // a folder not named like an entry is never offered or deleted, even without entry.json.
+  void foldersNotNamedLikeAnEntryAreLeftAlone() {
+    const QString root = freshRoot();
+    const QString other = QDir(root).filePath(QStringLiteral("my-notes"));
+    QVERIFY(QDir().mkpath(other));
+    {
+      QFile f(QDir(other).filePath(QStringLiteral("notes.txt")));
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("keep me");
+    }
+    MainWindow w;
+    int offers = 0;
+    w.setRecoveryChooser([&](const RecoveryOffer&) {
+      ++offers;
+      return RecoveryChoice::Discard;
+    });
+    QVERIFY(!w.offerRecovery());
+    QCOMPARE(offers, 0);
+    QVERIFY(QFileInfo::exists(QDir(other).filePath(QStringLiteral("notes.txt"))));
   }
 };
 
