@@ -31,7 +31,8 @@ void usage(std::ostream& out) {
 fs::path scenarioDir(const char* argv0) {
   if (const char* env = std::getenv("RHEOSHAPE_SCENARIO_DIR")) return env;
   std::error_code ec;
-  const fs::path exe = fs::canonical(fs::path(argv0).is_absolute() ? fs::path(argv0) : fs::path("/proc/self/exe"), ec);
+  const fs::path exe =
+      fs::canonical(fs::path(argv0).is_absolute() ? fs::path(argv0) : fs::path("/proc/self/exe"), ec);
   const fs::path installed = exe.parent_path().parent_path() / "share" / "rheoshape" / "scenarios";
   if (!ec && fs::is_directory(installed)) return installed;
   return RHEOSHAPE_SOURCE_SCENARIOS;
@@ -71,9 +72,10 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   }
   const auto& last = sim->recording().samples.back();
   if (!quiet || status != rheo::RunStatus::Finished)
-    std::printf("%-36s %-8s t=%7.2f s  rms=%.3e m  area_err=%.3e m^2  boundary_err=%.3e m  steps=%ld  wall=%.3f s\n",
-                info.scenarioName.c_str(), rheo::toString(status).c_str(), sim->time(), last.rmsError, last.areaError,
-                last.boundaryError, sim->steps(), wall);
+    std::printf(
+        "%-36s %-8s t=%7.2f s  rms=%.3e m  area_err=%.3e m^2  boundary_err=%.3e m  steps=%ld  wall=%.3f s\n",
+        info.scenarioName.c_str(), rheo::toString(status).c_str(), sim->time(), last.rmsError, last.areaError,
+        last.boundaryError, sim->steps(), wall);
   if (status != rheo::RunStatus::Finished) {
     std::cerr << info.scenarioName << ": " << sim->message() << "\n";
     return kRunFailed;

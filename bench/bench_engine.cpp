@@ -43,10 +43,13 @@ void wholeRun(benchmark::State& state, const char* file) {
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["sim_s"] = s.integrator.tEnd;
 }
-BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, set1_square_n36_60s, "paper-set1-square-n36.json")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json")
+    ->Unit(benchmark::kMillisecond);
 
 // Wall time per simulated second over the first 2 s (the transient: the hardest part of a run).
 void perSimulatedSecond(benchmark::State& state) {
@@ -62,10 +65,16 @@ void perSimulatedSecond(benchmark::State& state) {
     benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
   }
   state.counters["nodes"] = nodes;
-  state.counters["wall_per_sim_s"] =
-      benchmark::Counter(1.0 / s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["wall_per_sim_s"] = benchmark::Counter(
+      1.0 / s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(perSimulatedSecond)->Arg(145)->Arg(1000)->Arg(5000)->Arg(20000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(perSimulatedSecond)
+    ->Arg(145)
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Arg(20000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // The GUI's path: advance by a fixed 1/60 s of simulated time per frame (real-time playback).
 void interactiveFrame(benchmark::State& state) {

@@ -19,8 +19,8 @@ constexpr double kReachMargin = 1e-12;
 
 void requirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(std::string("TwoLinkArm: ") + name +
-                                " must be finite and positive, got " + std::to_string(value));
+    throw std::invalid_argument(std::string("TwoLinkArm: ") + name + " must be finite and positive, got " +
+                                std::to_string(value));
   }
 }
 
@@ -68,8 +68,7 @@ TwoLinkArm::Mat2 TwoLinkArm::jacobian(const Vec2& q) const {
   const double c12 = std::cos(q(0) + q(1));
   const double s12 = std::sin(q(0) + q(1));
   Mat2 J;
-  J << -l1 * s1 - l2 * s12, -l2 * s12,
-        l1 * c1 + l2 * c12,  l2 * c12;
+  J << -l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12;
   return J;
 }
 
@@ -83,21 +82,19 @@ TwoLinkArm::Mat2 TwoLinkArm::jacobianDot(const Vec2& q, const Vec2& qd) const {
   const double w1 = qd(0);           // rad/s, angular velocity of link 1
   const double w12 = qd(0) + qd(1);  // rad/s, angular velocity of link 2 in the world
   Mat2 Jd;
-  Jd << -l1 * c1 * w1 - l2 * c12 * w12, -l2 * c12 * w12,
-        -l1 * s1 * w1 - l2 * s12 * w12, -l2 * s12 * w12;
+  Jd << -l1 * c1 * w1 - l2 * c12 * w12, -l2 * c12 * w12, -l1 * s1 * w1 - l2 * s12 * w12, -l2 * s12 * w12;
   return Jd;
 }
 
 TwoLinkArm::Mat2 TwoLinkArm::massMatrix(const Vec2& q) const {
   const ArmParameters& p = params_;
   const double c2 = std::cos(q(1));
-  const double m11 = p.m1 * p.lc1 * p.lc1 + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2 + 2.0 * p.l1 * p.lc2 * c2) +
-                     p.I1 + p.I2;
+  const double m11 =
+      p.m1 * p.lc1 * p.lc1 + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2 + 2.0 * p.l1 * p.lc2 * c2) + p.I1 + p.I2;
   const double m12 = p.m2 * (p.lc2 * p.lc2 + p.l1 * p.lc2 * c2) + p.I2;
   const double m22 = p.m2 * p.lc2 * p.lc2 + p.I2;
   Mat2 M;
-  M << m11, m12,
-       m12, m22;
+  M << m11, m12, m12, m22;
   return M;
 }
 
@@ -106,8 +103,7 @@ TwoLinkArm::Mat2 TwoLinkArm::coriolis(const Vec2& q, const Vec2& qd) const {
   // the passivity-based arguments of the controllers rely on.
   const double h = -params_.m2 * params_.l1 * params_.lc2 * std::sin(q(1));
   Mat2 C;
-  C << h * qd(1), h * (qd(0) + qd(1)),
-       -h * qd(0), 0.0;
+  C << h * qd(1), h * (qd(0) + qd(1)), -h * qd(0), 0.0;
   return C;
 }
 
@@ -136,16 +132,13 @@ std::optional<TwoLinkArm::Vec2> TwoLinkArm::inverseKinematics(const Vec2& p) con
   // Law of cosines. sin q2 from the factored form ((l1+l2)^2 - d^2)(d^2 - (l1-l2)^2) rather than
   // sqrt(1 - cos^2), which loses half the digits next to the fully stretched and folded poses.
   const double cosQ2 = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-  const double sinQ2Squared4 =
-      std::max(0.0, (outer * outer - d2)) * std::max(0.0, (d2 - inner * inner));
+  const double sinQ2Squared4 = std::max(0.0, (outer * outer - d2)) * std::max(0.0, (d2 - inner * inner));
   const double sinQ2 = elbowSign_ * std::sqrt(sinQ2Squared4) / (2.0 * l1 * l2);
   const double q2 = std::atan2(sinQ2, cosQ2);
   const double q1 = std::atan2(r(1), r(0)) - std::atan2(l2 * sinQ2, l1 + l2 * cosQ2);
   return Vec2(q1, q2);
 }
 
-double TwoLinkArm::manipulability(const Vec2& q) const {
-  return std::abs(std::sin(q(1)));
-}
+double TwoLinkArm::manipulability(const Vec2& q) const { return std::abs(std::sin(q(1))); }
 
 }  // namespace rheo

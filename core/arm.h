@@ -10,14 +10,14 @@
 namespace rheo {
 
 struct ArmParameters {
-  double l1 = 0.06;      // m, link 1 length
-  double l2 = 0.06;      // m, link 2 length
-  double m1 = 0.5;       // kg, link 1 mass (centre of mass at lc1)
-  double m2 = 0.5;       // kg, link 2 mass (centre of mass at lc2)
-  double lc1 = 0.03;     // m, base to link-1 centre of mass
-  double lc2 = 0.03;     // m, joint 2 to link-2 centre of mass
-  double I1 = 1.5e-4;    // kg m^2, link-1 inertia about its centre of mass (m l^2 / 12)
-  double I2 = 1.5e-4;    // kg m^2, link-2 inertia about its centre of mass
+  double l1 = 0.06;    // m, link 1 length
+  double l2 = 0.06;    // m, link 2 length
+  double m1 = 0.5;     // kg, link 1 mass (centre of mass at lc1)
+  double m2 = 0.5;     // kg, link 2 mass (centre of mass at lc2)
+  double lc1 = 0.03;   // m, base to link-1 centre of mass
+  double lc2 = 0.03;   // m, joint 2 to link-2 centre of mass
+  double I1 = 1.5e-4;  // kg m^2, link-1 inertia about its centre of mass (m l^2 / 12)
+  double I2 = 1.5e-4;  // kg m^2, link-2 inertia about its centre of mass
 };
 
 class TwoLinkArm {
@@ -32,12 +32,12 @@ public:
   /// +1: q2 >= 0 (elbow on the clockwise side of the base-to-tip line), -1: q2 <= 0.
   int elbowSign() const { return elbowSign_; }
 
-  Vec2 endEffector(const Vec2& q) const;             // m
-  Vec2 elbow(const Vec2& q) const;                   // m, position of joint 2
-  Mat2 jacobian(const Vec2& q) const;                // dp/dq, m/rad
-  Mat2 jacobianDot(const Vec2& q, const Vec2& qd) const;  // d/dt J, m/(rad s)
-  Mat2 massMatrix(const Vec2& q) const;              // kg m^2, symmetric positive definite
-  Mat2 coriolis(const Vec2& q, const Vec2& qd) const;  // C(q, qd), kg m^2/s, with Mdot - 2C skew
+  Vec2 endEffector(const Vec2& q) const;                      // m
+  Vec2 elbow(const Vec2& q) const;                            // m, position of joint 2
+  Mat2 jacobian(const Vec2& q) const;                         // dp/dq, m/rad
+  Mat2 jacobianDot(const Vec2& q, const Vec2& qd) const;      // d/dt J, m/(rad s)
+  Mat2 massMatrix(const Vec2& q) const;                       // kg m^2, symmetric positive definite
+  Mat2 coriolis(const Vec2& q, const Vec2& qd) const;         // C(q, qd), kg m^2/s, with Mdot - 2C skew
   double kineticEnergy(const Vec2& q, const Vec2& qd) const;  // J
   /// Joint accelerations of the free arm under torque tau and tip force F (applied BY the tip).
   Vec2 forwardDynamics(const Vec2& q, const Vec2& qd, const Vec2& tau, const Vec2& tipForce) const;

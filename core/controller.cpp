@@ -37,15 +37,15 @@ Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const Eigen::Vector2d& q, 
   return arm.massMatrix(q) * qddRef + arm.coriolis(q, qd) * qd + J.transpose() * nodeForce;
 }
 
-Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
-                                     const Eigen::Vector2d& tau, double nodeMass,
+Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q,
+                                     const Eigen::Vector2d& qd, const Eigen::Vector2d& tau, double nodeMass,
                                      const Eigen::Vector2d& internalForce) {
   // (M + m J^T J) qdd + C qd + m J^T Jdot qd = tau + J^T F_int, then pdd = J qdd + Jdot qd.
   const Eigen::Matrix2d J = arm.jacobian(q);
   const Eigen::Vector2d jdotQd = arm.jacobianDot(q, qd) * qd;
   const Eigen::Matrix2d M = arm.massMatrix(q) + nodeMass * J.transpose() * J;
-  const Eigen::Vector2d rhs = tau - arm.coriolis(q, qd) * qd - nodeMass * J.transpose() * jdotQd +
-                              J.transpose() * internalForce;
+  const Eigen::Vector2d rhs =
+      tau - arm.coriolis(q, qd) * qd - nodeMass * J.transpose() * jdotQd + J.transpose() * internalForce;
   return J * M.llt().solve(rhs) + jdotQd;
 }
 

@@ -24,8 +24,8 @@ LyapunovBlock solveLyapunovBlock(double kp, double kd, double qPosition, double 
 /// and its derivative with respect to w (for the integrator's Jacobian). Continuous for lambda > 0:
 /// the denominator is never below lambda.
 struct RobustCorrection {
-  Eigen::Vector2d dv = Eigen::Vector2d::Zero();             // m/s^2
-  Eigen::Matrix2d dDv_dw = Eigen::Matrix2d::Zero();         // d dv / d w
+  Eigen::Vector2d dv = Eigen::Vector2d::Zero();      // m/s^2
+  Eigen::Matrix2d dDv_dw = Eigen::Matrix2d::Zero();  // d dv / d w
 };
 RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double lambda);
 
@@ -37,8 +37,8 @@ Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const Eigen::Vector2d& q, 
 
 /// The plant: the arm with the node it holds (eq. 10-11 with the contact force eliminated, eq. 13),
 /// integrated with the TRUE node mass and internal force. Returns the tip acceleration pdd (m/s^2).
-Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
-                                     const Eigen::Vector2d& tau, double nodeMass,
+Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q,
+                                     const Eigen::Vector2d& qd, const Eigen::Vector2d& tau, double nodeMass,
                                      const Eigen::Vector2d& internalForce);
 
 /// The arm's Cartesian inertia J^-T M J^-1 at q, kg.

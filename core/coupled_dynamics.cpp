@@ -74,16 +74,19 @@ std::vector<double> CoupledDynamics::tensions(const double* y) const {
   return T;
 }
 
-double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart, const Vec2& p, const Vec2& pd) const {
+double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart, const Vec2& p,
+                                 const Vec2& pd) const {
   const Vec2 e = p - m_.held[c].target;
   const Vec2& edot = pd;
   // rho of eq. 36 from bounds the controller can evaluate with its model alone:
   //   delta2 = |(Lambda + m)^-1 (m_hat - m)| <= eps_m m_hat / (lambda_min(Lambda) + (1 - eps_m) m_hat)
   //   delta1 = delta2 |[Kp Kd]|
-  //   delta3 = |(Lambda + m)^-1 dF_int| <= floor + eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same denominator)
+  //   delta3 = |(Lambda + m)^-1 dF_int| <= floor + eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same
+  //   denominator)
   const RobustSpec& r = m_.robust;
   const double mh = m_.model.nodeMass;
-  const double lambdaMin = Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  const double lambdaMin =
+      Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
   const double denom = lambdaMin + (1.0 - r.massUncertainty) * mh;
   const double delta2 = r.massUncertainty * mh / denom;
   const double delta1 = delta2 * std::hypot(m_.kp, m_.kd);
@@ -158,7 +161,8 @@ Vec2 CoupledDynamics::heldInternalForce(const double* y, int c) const {
   Vec2 force = Vec2::Zero();
   for (int el : h.elements) {
     const auto& pair = m_.mesh.elements[el];
-    const auto k = elementKinematics(at(y, pair[0]), at(y, pair[1]), at(y + 2 * N_, pair[0]), at(y + 2 * N_, pair[1]));
+    const auto k =
+        elementKinematics(at(y, pair[0]), at(y, pair[1]), at(y + 2 * N_, pair[0]), at(y + 2 * N_, pair[1]));
     force += sideOf(pair, h.node) * elementTension(m_.plant, k.rate, y[4 * N_ + el]) * k.e;
   }
   return force;
@@ -169,7 +173,8 @@ std::vector<int> CoupledDynamics::heldInternalForceInputs() const {
   for (const HeldNode& h : m_.held)
     for (int el : h.elements) {
       for (int node : m_.mesh.elements[el])
-        for (int offset : {0, 2 * N_}) inputs.insert(inputs.end(), {offset + 2 * node, offset + 2 * node + 1});
+        for (int offset : {0, 2 * N_})
+          inputs.insert(inputs.end(), {offset + 2 * node, offset + 2 * node + 1});
       inputs.push_back(4 * N_ + el);
     }
   std::sort(inputs.begin(), inputs.end());
@@ -182,7 +187,8 @@ bool CoupledDynamics::contactReadings(const double* y, std::vector<ContactReadin
   for (size_t c = 0; c < m_.held.size(); ++c) {
     const int node = m_.held[c].node;
     Vec2 pdd;
-    if (!heldAcceleration(y, static_cast<int>(c), at(y, node), at(y + 2 * N_, node), &pdd, &readings[c])) return false;
+    if (!heldAcceleration(y, static_cast<int>(c), at(y, node), at(y + 2 * N_, node), &pdd, &readings[c]))
+      return false;
   }
   return true;
 }
@@ -348,7 +354,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       const double den = rho * w.norm() + m_.robust.lambda;
       dPdd_dRho = gain * (-w * rho * (rho * w.norm() + 2 * m_.robust.lambda) / (den * den));
       const double mh = m_.model.nodeMass;
-      const double lambdaMin = Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
+      const double lambdaMin =
+          Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
       const double denom = lambdaMin + (1.0 - m_.robust.massUncertainty) * mh;
       const double delta2 = m_.robust.massUncertainty * mh / denom;
       rhoScale = m_.robust.tensionUncertainty / denom / (1.0 - delta2);
@@ -374,7 +381,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
         const double sgnRate = smoothSign(k.rate, kRateSmoothing);
         const double sgnS = smoothSign(sHat, kStretchSmoothing);
         const double otherSign = (other == j) ? 1.0 : -1.0;
-        const Eigen::RowVector2d dRate_dd = ((Eigen::Matrix2d::Identity() - k.e * k.e.transpose()) * k.w).transpose() / k.length;
+        const Eigen::RowVector2d dRate_dd =
+            ((Eigen::Matrix2d::Identity() - k.e * k.e.transpose()) * k.w).transpose() / k.length;
         dd += dPdd_dRho * (rhoScale * m_.model.viscous() * sgnRate * otherSign * dRate_dd);
         dw += dPdd_dRho * (rhoScale * m_.model.viscous() * sgnRate * otherSign * k.e.transpose());
         dSHat += dPdd_dRho * (rhoScale * m_.model.elastic() * sgnS);
@@ -399,7 +407,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     const std::int64_t* outer = Jout.outerIndexPtr();
     const std::int64_t* inner = Jout.innerIndexPtr();
     for (size_t k = 0; k < t.size(); ++k)
-      jacobianSlot_[k] = std::lower_bound(inner + outer[t[k].col()], inner + outer[t[k].col() + 1], t[k].row()) - inner;
+      jacobianSlot_[k] =
+          std::lower_bound(inner + outer[t[k].col()], inner + outer[t[k].col() + 1], t[k].row()) - inner;
     jacobianNonZeros_ = Jout.nonZeros();
     return 0;
   }

@@ -28,8 +28,8 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 /// One actuation point: a boundary node held by one arm.
 struct HeldNode {
   int node = 0;
-  Eigen::Vector2d target;           // m, p_d from the planner (constant: pdd_d = pd_d = 0)
-  std::vector<int> elements;        // elements incident to the node
+  Eigen::Vector2d target;     // m, p_d from the planner (constant: pdd_d = pd_d = 0)
+  std::vector<int> elements;  // elements incident to the node
 };
 
 /// The constant description the dynamics evaluate.
@@ -37,10 +37,10 @@ struct DynamicsModel {
   Mesh mesh;
   Material plant;
   Material model;
-  std::vector<TwoLinkArm> arms;     // arms[c] holds held[c]
+  std::vector<TwoLinkArm> arms;  // arms[c] holds held[c]
   std::vector<HeldNode> held;
-  double kp = 500.0;                // 1/s^2
-  double kd = 50.0;                 // 1/s
+  double kp = 500.0;  // 1/s^2
+  double kd = 50.0;   // 1/s
   RobustSpec robust;
 
   bool hasObserver() const { return !(plant == model); }
@@ -48,11 +48,11 @@ struct DynamicsModel {
 
 /// Per-contact quantities at one state, for recording and drawing.
 struct ContactReading {
-  Eigen::Vector2d position;         // m
-  Eigen::Vector2d force;            // N, exerted by the arm on the object
-  Eigen::Vector2d q, qd;            // rad, rad/s
-  Eigen::Vector2d torque;           // N m
-  Eigen::Vector2d robust;           // m/s^2, the robust term dv (zero when off)
+  Eigen::Vector2d position;  // m
+  Eigen::Vector2d force;     // N, exerted by the arm on the object
+  Eigen::Vector2d q, qd;     // rad, rad/s
+  Eigen::Vector2d torque;    // N m
+  Eigen::Vector2d robust;    // m/s^2, the robust term dv (zero when off)
 };
 
 class CoupledDynamics {
@@ -105,16 +105,16 @@ private:
 
   DynamicsModel m_;
   int N_ = 0, NE_ = 0, NO_ = 0, size_ = 0;
-  std::vector<int> heldOfNode_;      // -1 for free nodes
+  std::vector<int> heldOfNode_;         // -1 for free nodes
   std::vector<int> observerOfElement_;  // -1 or index into the observer block
   std::vector<int> observedElement_;    // element of each observer state
-  double p12_ = 0.0, p22_ = 0.0;     // B^T P_s weights of the robust loop
+  double p12_ = 0.0, p22_ = 0.0;        // B^T P_s weights of the robust loop
   // jacobian(): its entries in a fixed order, and where each lands in J's values (found on the first
   // call), so that later calls scatter instead of sorting.
   mutable std::vector<Eigen::Triplet<double, std::int64_t>> jacobianEntries_;
   mutable std::vector<std::int64_t> jacobianSlot_;
   mutable std::int64_t jacobianNonZeros_ = -1;
-  mutable std::vector<double> force_;   // scratch: internal force per node (plant)
+  mutable std::vector<double> force_;  // scratch: internal force per node (plant)
   mutable int lastFailedContact_ = -1;
 };
 

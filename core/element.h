@@ -46,9 +46,9 @@ inline double elementStretchRate(const Material& m, double rate, double s) {
 /// d = z_j - z_i, w = v_j - v_i and s (forces on j are the negatives; derivatives with respect to
 /// z_i, v_i are the negatives of those with respect to d, w).
 struct ElementJacobian {
-  Eigen::Matrix2d dF_dd;   // N/m
-  Eigen::Matrix2d dF_dw;   // N s/m
-  Eigen::Vector2d dF_ds;   // N/m
+  Eigen::Matrix2d dF_dd;     // N/m
+  Eigen::Matrix2d dF_dw;     // N s/m
+  Eigen::Vector2d dF_ds;     // N/m
   Eigen::RowVector2d dS_dd;  // 1/s
   Eigen::RowVector2d dS_dw;  // dimensionless
   double dS_ds = 0.0;        // 1/s

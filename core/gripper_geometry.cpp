@@ -34,8 +34,8 @@ bool readManifold(const b2Manifold& manifold, double r, double margin, ContactGe
 
 }  // namespace
 
-std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c, double r,
-                                                    double margin) {
+std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c,
+                                                    double r, double margin) {
   std::vector<ContactGeometry> found;
   const int n = static_cast<int>(boundary.size());
   const b2CircleShape circle = fingerShape(r, margin);
@@ -60,7 +60,8 @@ std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& bou
   return found;
 }
 
-ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r, double margin) {
+ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r,
+                                      double margin) {
   ContactGeometry best;
   for (const ContactGeometry& g : fingerBoundaryContacts(boundary, c, r, margin))
     if (!best.found || g.separation < best.separation) best = g;
@@ -80,7 +81,8 @@ ContactGeometry fingerWallContact(const TrayWall& wall, const Vec2& c, double r,
   b2CollidePolygonAndCircle(&manifold, &box, identity, &circle, identity);
   ContactGeometry g;
   if (!readManifold(manifold, r, margin, g)) return g;
-  const Vec2 clamped(std::clamp(c.x(), wall.lower.x(), wall.upper.x()), std::clamp(c.y(), wall.lower.y(), wall.upper.y()));
+  const Vec2 clamped(std::clamp(c.x(), wall.lower.x(), wall.upper.x()),
+                     std::clamp(c.y(), wall.lower.y(), wall.upper.y()));
   g.point = clamped;
   return g;
 }
@@ -108,7 +110,8 @@ ContactGeometry fingerFingerContact(const Vec2& c, const Vec2& other, double r, 
 }
 
 double pointWallDepth(const TrayWall& wall, const Vec2& p) {
-  const double d = std::min({p.x() - wall.lower.x(), wall.upper.x() - p.x(), p.y() - wall.lower.y(), wall.upper.y() - p.y()});
+  const double d = std::min(
+      {p.x() - wall.lower.x(), wall.upper.x() - p.x(), p.y() - wall.lower.y(), wall.upper.y() - p.y()});
   return std::max(0.0, d);
 }
 

@@ -16,22 +16,23 @@ namespace rheo {
 
 /// Where a fingertip (a circle) meets another shape.
 struct ContactGeometry {
-  bool found = false;         // the shapes are within the query margin of each other
-  double separation = 0.0;    // m, gap between the surfaces, < 0 when they overlap
-  Vec2 normal = Vec2::Zero(); // unit, from the other shape towards the finger
-  Vec2 point = Vec2::Zero();  // m, the closest point on the other shape's surface
-  int edge = -1;              // boundary contacts: edge k joins boundary nodes k and k + 1 (mod n)
-  double lambda = 0.0;        // boundary contacts: position of point along the edge, 0 at node k, 1 at k + 1
+  bool found = false;          // the shapes are within the query margin of each other
+  double separation = 0.0;     // m, gap between the surfaces, < 0 when they overlap
+  Vec2 normal = Vec2::Zero();  // unit, from the other shape towards the finger
+  Vec2 point = Vec2::Zero();   // m, the closest point on the other shape's surface
+  int edge = -1;               // boundary contacts: edge k joins boundary nodes k and k + 1 (mod n)
+  double lambda = 0.0;         // boundary contacts: position of point along the edge, 0 at node k, 1 at k + 1
 };
 
 /// The finger of radius r centred at c against the closed polygon (counter-clockwise boundary nodes, m).
 /// Each edge is a two-sided b2EdgeShape; the edge with the smallest separation wins. Nothing is found
 /// farther than margin (m) from touching.
-ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r, double margin);
+ContactGeometry fingerBoundaryContact(const std::vector<Vec2>& boundary, const Vec2& c, double r,
+                                      double margin);
 
 /// Every edge of the polygon within margin of the finger (a finger pressed into a dent touches several).
-std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c, double r,
-                                                    double margin);
+std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& boundary, const Vec2& c,
+                                                    double r, double margin);
 
 /// The finger against an axis-aligned wall (a b2PolygonShape box).
 ContactGeometry fingerWallContact(const TrayWall& wall, const Vec2& c, double r, double margin);

@@ -12,7 +12,8 @@ double smoothRamp(double u) {
 
 GripperSchedule::GripperSchedule(const GripperSpec& g) {
   double t = 0.0;
-  for (double d : {g.approachTime, g.closeTime, g.squeezeTime, g.liftTime, g.carryTime, g.lowerTime, g.openTime}) {
+  for (double d :
+       {g.approachTime, g.closeTime, g.squeezeTime, g.liftTime, g.carryTime, g.lowerTime, g.openTime}) {
     starts_.push_back(t);
     t += d;
   }

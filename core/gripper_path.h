@@ -39,7 +39,7 @@ public:
 private:
   std::vector<double> starts_;  // s, start of each phase Approach..Rest
   std::vector<Vec2> path_;
-  std::vector<double> arc_;     // m, arc length at each path vertex
+  std::vector<double> arc_;  // m, arc length at each path vertex
 };
 
 }  // namespace rheo

@@ -17,26 +17,31 @@ void requireStarShaped(const ClosedCurve& curve, const Vec2& c0) {
   double total = 0.0;
   for (int k = 0; k <= kSamples; ++k) {
     const Vec2 r = curve.point(static_cast<double>(k) / kSamples) - c0;
-    if (r.norm() < 1e-12) throw ScenarioError("object.shape", "the shape passes through its own centroid; it cannot be meshed by rings");
+    if (r.norm() < 1e-12)
+      throw ScenarioError("object.shape",
+                          "the shape passes through its own centroid; it cannot be meshed by rings");
     const double angle = std::atan2(r.y(), r.x());
     if (k > 0) {
       double step = angle - previous;
       if (step > M_PI) step -= 2 * M_PI;
       if (step < -M_PI) step += 2 * M_PI;
       if (step <= 0.0)
-        throw ScenarioError("object.shape",
-                            "the shape is not star-shaped about its centroid, so it cannot be meshed by rings; "
-                            "give a mesh file (object.mesh.file) instead");
+        throw ScenarioError(
+            "object.shape",
+            "the shape is not star-shaped about its centroid, so it cannot be meshed by rings; "
+            "give a mesh file (object.mesh.file) instead");
       total += step;
     }
     previous = angle;
   }
-  if (std::abs(total - 2 * M_PI) > 1e-6) throw ScenarioError("object.shape", "the shape does not wind once around its centroid");
+  if (std::abs(total - 2 * M_PI) > 1e-6)
+    throw ScenarioError("object.shape", "the shape does not wind once around its centroid");
 }
 
 // Joins two rings (node indices in counter-clockwise order, both starting near sigma = 0) by a strip
 // of triangles, advancing along whichever ring's next node comes first in normalised arc length.
-void zipRings(const std::vector<int>& inner, const std::vector<int>& outer, std::set<std::pair<int, int>>& edges) {
+void zipRings(const std::vector<int>& inner, const std::vector<int>& outer,
+              std::set<std::pair<int, int>>& edges) {
   auto add = [&edges](int a, int b) { edges.insert({std::min(a, b), std::max(a, b)}); };
   const int na = static_cast<int>(inner.size());
   const int nb = static_cast<int>(outer.size());
@@ -63,14 +68,15 @@ Mesh generateMesh(const ClosedCurve& curve, const MeshSpec& spec) {
   if (spec.boundaryNodes < 3) throw ScenarioError("object.mesh.boundary_nodes", "needs at least 3 nodes");
   for (size_t r = 0; r < spec.ringNodes.size(); ++r)
     if (spec.ringNodes[r] < 3)
-      throw ScenarioError("object.mesh.ring_nodes[" + std::to_string(r) + "]", "a ring needs at least 3 nodes");
+      throw ScenarioError("object.mesh.ring_nodes[" + std::to_string(r) + "]",
+                          "a ring needs at least 3 nodes");
   const Vec2 c0 = curve.centroid();
   requireStarShaped(curve, c0);
 
   Mesh mesh;
   std::set<std::pair<int, int>> edges;
   const int ringCount = static_cast<int>(spec.ringNodes.size()) + 1;  // interior rings + the boundary
-  mesh.nodes.push_back(c0);                                          // centre node, index 0
+  mesh.nodes.push_back(c0);                                           // centre node, index 0
   std::vector<int> previousRing;
   for (int r = 0; r < ringCount; ++r) {
     const bool isBoundary = (r == ringCount - 1);

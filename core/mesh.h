@@ -1,8 +1,8 @@
 #pragma once
 // The object's discretisation: mass points joined by three-element rheological elements (two-node,
 // axial). The boundary is the closed, counter-clockwise list of nodes on the object's outline.
-#include "core/shape.h"
 #include "core/scenario.h"
+#include "core/shape.h"
 
 #include <array>
 #include <string>
@@ -11,9 +11,9 @@
 namespace rheo {
 
 struct Mesh {
-  std::vector<Vec2> nodes;                  // m, rest positions
-  std::vector<std::array<int, 2>> elements; // node index pairs, each pair once
-  std::vector<int> boundary;                // node indices, counter-clockwise, closed implicitly
+  std::vector<Vec2> nodes;                   // m, rest positions
+  std::vector<std::array<int, 2>> elements;  // node index pairs, each pair once
+  std::vector<int> boundary;                 // node indices, counter-clockwise, closed implicitly
 
   int nodeCount() const { return static_cast<int>(nodes.size()); }
   int elementCount() const { return static_cast<int>(elements.size()); }

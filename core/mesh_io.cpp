@@ -30,9 +30,13 @@ constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr std::size_t kMaxMeshNodes = 200000;
 constexpr int kMaxNesting = 16;  // levels of arrays and objects
 
-[[noreturn]] void fail(const std::string& path, const std::string& message) { throw ScenarioError(path, message); }
+[[noreturn]] void fail(const std::string& path, const std::string& message) {
+  throw ScenarioError(path, message);
+}
 
-std::string element(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
+std::string element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
 
 // Containers are never dumped into a message: they may be huge.
 std::string describe(const Json& v) {
@@ -41,7 +45,6 @@ std::string describe(const Json& v) {
   if (v.is_string()) return "a string";
   return v.dump();
 }
-
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -55,7 +58,8 @@ Vec2 readPoint(const Json& v, const std::string& path) {
 int readIndex(const Json& v, const std::string& path, std::size_t nodeCount) {
   if (!v.is_number()) fail(path, "expected a node index (an integer), got " + describe(v));
   const double x = v.get<double>();
-  if (v.is_number_float() && std::floor(x) != x) fail(path, "expected a node index (an integer), got " + v.dump());
+  if (v.is_number_float() && std::floor(x) != x)
+    fail(path, "expected a node index (an integer), got " + v.dump());
   if (x < 0.0 || x >= static_cast<double>(nodeCount))
     fail(path, "node index " + v.dump() + " out of range (mesh has " + std::to_string(nodeCount) + " nodes)");
   return static_cast<int>(x);
@@ -89,8 +93,8 @@ std::string readFileLimited(const std::string& path) {
 
 std::vector<Vec2> Mesh::boundaryPolygon(const std::vector<Vec2>& positions) const {
   if (positions.size() != nodes.size())
-    throw std::invalid_argument("boundaryPolygon: " + std::to_string(positions.size()) + " positions for a mesh of " +
-                                std::to_string(nodes.size()) + " nodes");
+    throw std::invalid_argument("boundaryPolygon: " + std::to_string(positions.size()) +
+                                " positions for a mesh of " + std::to_string(nodes.size()) + " nodes");
   std::vector<Vec2> polygon;
   polygon.reserve(boundary.size());
   for (const int node : boundary) polygon.push_back(positions[static_cast<std::size_t>(node)]);
@@ -103,7 +107,8 @@ Mesh parseMeshJson(const std::string& jsonText) {
   try {
     // A mesh file is 3 levels deep; refusing absurd nesting early keeps a hostile file cheap.
     doc = Json::parse(jsonText, [](int depth, nlohmann::json::parse_event_t event, Json&) {
-      if ((event == nlohmann::json::parse_event_t::object_start || event == nlohmann::json::parse_event_t::array_start) &&
+      if ((event == nlohmann::json::parse_event_t::object_start ||
+           event == nlohmann::json::parse_event_t::array_start) &&
           depth >= kMaxNesting)
         fail("", "nested deeper than " + std::to_string(kMaxNesting) + " levels");
       return true;
@@ -113,7 +118,8 @@ Mesh parseMeshJson(const std::string& jsonText) {
   } catch (const nlohmann::json::exception& e) {
     fail("", "not JSON: " + cleanJsonParserMessage(e.what()) + "; numbers must be finite");
   }
-  if (!doc.is_object()) fail("", "expected a JSON object {\"nodes\", \"elements\", \"boundary\"}, got " + describe(doc));
+  if (!doc.is_object())
+    fail("", "expected a JSON object {\"nodes\", \"elements\", \"boundary\"}, got " + describe(doc));
   for (const auto& [key, value] : doc.items())
     if (key != "nodes" && key != "elements" && key != "boundary")
       fail(key, "unknown key; a mesh file has only \"nodes\", \"elements\" and \"boundary\"");
@@ -122,9 +128,11 @@ Mesh parseMeshJson(const std::string& jsonText) {
   const Json& nodes = requireArray(doc, "nodes");
   if (nodes.size() < 3) fail("nodes", "a mesh needs at least 3 nodes, got " + std::to_string(nodes.size()));
   if (nodes.size() > kMaxMeshNodes)
-    fail("nodes", std::to_string(nodes.size()) + " nodes; a mesh may have at most " + std::to_string(kMaxMeshNodes));
+    fail("nodes",
+         std::to_string(nodes.size()) + " nodes; a mesh may have at most " + std::to_string(kMaxMeshNodes));
   mesh.nodes.reserve(nodes.size());
-  for (std::size_t k = 0; k < nodes.size(); ++k) mesh.nodes.push_back(readPoint(nodes[k], element("nodes", k)));
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    mesh.nodes.push_back(readPoint(nodes[k], element("nodes", k)));
   const std::size_t n = mesh.nodes.size();
 
   // Two nodes closer than this (relative to the mesh's size) would give an element without a
@@ -150,10 +158,12 @@ Mesh parseMeshJson(const std::string& jsonText) {
     const auto hi = static_cast<std::uint64_t>(std::max(i, j));
     const auto [it, inserted] = firstSeen.emplace(lo * n + hi, k);
     if (!inserted)
-      fail(path, "duplicate element: nodes " + std::to_string(lo) + " and " + std::to_string(hi) + " are already joined by " +
-                     element("elements", it->second));
-    if ((mesh.nodes[static_cast<std::size_t>(i)] - mesh.nodes[static_cast<std::size_t>(j)]).norm() <= coincident)
-      fail(path, "joins nodes " + std::to_string(i) + " and " + std::to_string(j) + ", which are at the same position");
+      fail(path, "duplicate element: nodes " + std::to_string(lo) + " and " + std::to_string(hi) +
+                     " are already joined by " + element("elements", it->second));
+    if ((mesh.nodes[static_cast<std::size_t>(i)] - mesh.nodes[static_cast<std::size_t>(j)]).norm() <=
+        coincident)
+      fail(path, "joins nodes " + std::to_string(i) + " and " + std::to_string(j) +
+                     ", which are at the same position");
     used[static_cast<std::size_t>(i)] = used[static_cast<std::size_t>(j)] = 1;
     mesh.elements.push_back({i, j});
   }
@@ -192,7 +202,8 @@ std::string meshToJson(const Mesh& mesh) {
   auto number = [](double x) { return Json(x).dump(); };
   std::string out = "{\n  \"nodes\": [";
   for (std::size_t k = 0; k < mesh.nodes.size(); ++k)
-    out += std::string(k ? "," : "") + "\n    [" + number(mesh.nodes[k].x()) + ", " + number(mesh.nodes[k].y()) + "]";
+    out += std::string(k ? "," : "") + "\n    [" + number(mesh.nodes[k].x()) + ", " +
+           number(mesh.nodes[k].y()) + "]";
   out += "\n  ],\n  \"elements\": [";
   for (std::size_t k = 0; k < mesh.elements.size(); ++k)
     out += std::string(k ? "," : "") + "\n    [" + std::to_string(mesh.elements[k][0]) + ", " +

@@ -55,7 +55,15 @@ std::string timeseriesCsv(const Simulation& sim) {
   const auto& samples = sim.recording().samples;
   CsvText out("t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad", samples.size());
   for (const Sample& s : samples) {
-    out.num(s.t).comma().num(s.rmsError).comma().num(s.area).comma().num(s.areaError).comma().num(s.boundaryError);
+    out.num(s.t)
+        .comma()
+        .num(s.rmsError)
+        .comma()
+        .num(s.area)
+        .comma()
+        .num(s.areaError)
+        .comma()
+        .num(s.boundaryError);
     out.comma().num(s.pose.x()).comma().num(s.pose.y()).comma().num(s.pose.z()).endRow();
   }
   return out.take();
@@ -79,7 +87,14 @@ std::string shapesCsv(const Simulation& sim) {
   CsvText out("kind,index,x_m,y_m", 4 * mesh.boundary.size() + kDesiredShapePoints);
   auto write = [&out](const char* kind, const std::vector<Vec2>& points) {
     for (size_t k = 0; k < points.size(); ++k)
-      out.text(kind).comma().integer(static_cast<long>(k)).comma().num(points[k].x()).comma().num(points[k].y()).endRow();
+      out.text(kind)
+          .comma()
+          .integer(static_cast<long>(k))
+          .comma()
+          .num(points[k].x())
+          .comma()
+          .num(points[k].y())
+          .endRow();
   };
   write("initial", mesh.boundaryPolygon(mesh.nodes));
   const auto& dense = sim.desiredPolygon();
@@ -103,7 +118,14 @@ std::string graspCsv(const Simulation& sim) {
   for (const Sample& s : samples)
     for (std::size_t f = 0; f < s.fingers.size(); ++f) {
       const FingerSample& g = s.fingers[f];
-      out.num(s.t).comma().integer(static_cast<long>(f)).comma().num(g.normal).comma().num(g.tangential).comma();
+      out.num(s.t)
+          .comma()
+          .integer(static_cast<long>(f))
+          .comma()
+          .num(g.normal)
+          .comma()
+          .num(g.tangential)
+          .comma();
       out.text(g.slip ? "1" : "0").endRow();
     }
   return out.take();
@@ -147,7 +169,8 @@ void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::stri
   writeFileAtomically((d / "forces.csv").string(), forcesCsv(sim));
   writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
-  if (sim.scenario().type == ScenarioType::PickAndPlace) writeFileAtomically((d / "grasp.csv").string(), graspCsv(sim));
+  if (sim.scenario().type == ScenarioType::PickAndPlace)
+    writeFileAtomically((d / "grasp.csv").string(), graspCsv(sim));
 }
 
 }  // namespace rheo

@@ -19,7 +19,7 @@ constexpr double kQueryMargin = 0.005;     // m, Box2D reports shapes this far a
 constexpr int kFollowIterations = 4;       // Newton steps of a finger onto the dough's surface
 constexpr int kLineSearchIterations = 40;  // bisection of a finger's slide motion against a wall
 constexpr double kTouching = 1e-7;         // m, a finger this close to the dough presses on it
-constexpr double kHoldingMargin = 1.02;     // the shape servo keeps the pad load this far above slipping
+constexpr double kHoldingMargin = 1.02;    // the shape servo keeps the pad load this far above slipping
 constexpr double kPatchWidth = 2e-5;       // m, edges this much farther than the deepest are in the patch too
 
 std::string fmt(double v, int precision = 4) {
@@ -36,7 +36,8 @@ bool insidePolygon(const std::vector<Vec2>& polygon, const Vec2& p) {
   bool inside = false;
   for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
     const Vec2 &a = polygon[i], &b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
       inside = !inside;
   }
   return inside;
@@ -51,21 +52,21 @@ double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
 }  // namespace
 
 struct PickAndPlaceEngine::Finger {
-  Vec2 axis = Vec2::UnitX();     // unit, direction of the slide in the hand, outwards
-  double rho = 0.0;              // m, fingertip centre to hand centre
-  Vec2 centre = Vec2::Zero();    // m
+  Vec2 axis = Vec2::UnitX();   // unit, direction of the slide in the hand, outwards
+  double rho = 0.0;            // m, fingertip centre to hand centre
+  Vec2 centre = Vec2::Zero();  // m
   bool touching = false;
-  bool anchored = false;         // a sticking contact holds a grabbed material point
-  int anchorNode = -1;           // mesh node grabbed (the boundary node nearest the contact patch)
-  Vec2 anchorOffset = Vec2::Zero();  // m, the grabbed node relative to the fingertip centre
-  int servoNode = -1;            // mesh node the shape servo holds
-  Vec2 servoRest = Vec2::Zero(); // m, its rest position relative to the pick position
-  ContactGeometry contact;                // the deepest contact with the dough
-  std::vector<ContactGeometry> patch;     // every edge touched (a finger in a dent touches several)
-  std::vector<double> patchWeights;       // share of the finger's load on each, sums to 1
-  Vec2 lastCentre = Vec2::Zero();         // m, fingertip centre at the last step (its velocity)
-  Vec2 patchNormal = Vec2::UnitX();       // unit, mean normal of the patch, from the dough to the finger
-  Vec2 patchPoint = Vec2::Zero();         // m, mean contact point
+  bool anchored = false;               // a sticking contact holds a grabbed material point
+  int anchorNode = -1;                 // mesh node grabbed (the boundary node nearest the contact patch)
+  Vec2 anchorOffset = Vec2::Zero();    // m, the grabbed node relative to the fingertip centre
+  int servoNode = -1;                  // mesh node the shape servo holds
+  Vec2 servoRest = Vec2::Zero();       // m, its rest position relative to the pick position
+  ContactGeometry contact;             // the deepest contact with the dough
+  std::vector<ContactGeometry> patch;  // every edge touched (a finger in a dent touches several)
+  std::vector<double> patchWeights;    // share of the finger's load on each, sums to 1
+  Vec2 lastCentre = Vec2::Zero();      // m, fingertip centre at the last step (its velocity)
+  Vec2 patchNormal = Vec2::UnitX();    // unit, mean normal of the patch, from the dough to the finger
+  Vec2 patchPoint = Vec2::Zero();      // m, mean contact point
   // The current macro step's result.
   Vec2 forceOnObject = Vec2::Zero();  // N
   double normal = 0.0, tangential = 0.0;
@@ -98,7 +99,8 @@ struct PickAndPlaceEngine::Dough {
   std::unique_ptr<GripperSchedule> schedule;
 };
 
-PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode) : scenario_(sc), dough_(std::make_unique<Dough>()) {
+PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
+    : scenario_(sc), dough_(std::make_unique<Dough>()) {
   const GripperSpec& g = scenario_.gripper;
   // Run: a work cell that cannot work throws. Preview (editors): it is only marked, so it can be drawn.
   auto problem = [&](const std::string& field, const std::string& text) {
@@ -111,7 +113,8 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode) : sce
   } catch (const std::invalid_argument& e) {
     throw ScenarioError("object.shape", e.what());
   }
-  mesh_ = scenario_.mesh.file.empty() ? generateMesh(*initial, scenario_.mesh) : loadMeshFile(scenario_.mesh.file);
+  mesh_ = scenario_.mesh.file.empty() ? generateMesh(*initial, scenario_.mesh)
+                                      : loadMeshFile(scenario_.mesh.file);
   const int N = mesh_.nodeCount();
   // The object lies with its centroid on the pick position.
   Vec2 c0 = Vec2::Zero();
@@ -129,7 +132,8 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode) : sce
   for (size_t k = 0; k < g.walls.size(); ++k)
     for (const Vec2& p : mesh_.nodes)
       if (pointWallDepth(g.walls[k], p) > 0.0)
-        problem("gripper.walls_m[" + std::to_string(k) + "]", "the object at the pick position overlaps this wall");
+        problem("gripper.walls_m[" + std::to_string(k) + "]",
+                "the object at the pick position overlaps this wall");
 
   // Three fingers at 0, 120, 240 degrees; each servo node is the boundary node nearest its slide.
   for (int f = 0; f < 3; ++f) {
@@ -138,10 +142,11 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode) : sce
     finger.axis = Vec2(std::cos(angle), std::sin(angle));
     finger.rho = g.openRadius;
     finger.centre = g.pickPosition + finger.rho * finger.axis;
-    const ContactGeometry c = fingerBoundaryContact(restBoundary_, finger.centre, g.fingertipRadius, kQueryMargin);
+    const ContactGeometry c =
+        fingerBoundaryContact(restBoundary_, finger.centre, g.fingertipRadius, kQueryMargin);
     if ((c.found && c.separation <= 0.0) || insidePolygon(restBoundary_, finger.centre))
       problem("gripper.open_radius_m", "the open fingers overlap the object (finger " + std::to_string(f) +
-                                                       " at " + fmt(g.openRadius) + " m from its centre)");
+                                           " at " + fmt(g.openRadius) + " m from its centre)");
     double best = -2.0;
     for (int b : mesh_.boundary) {
       const double cosine = (mesh_.nodes[b] - restCentroid_).normalized().dot(finger.axis);
@@ -183,13 +188,15 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode) : sce
         // step: they do not enter the Jacobian).
         const int v = dough->dynamics->velocityOffset();
         for (size_t k = 0; k < dough->load.size(); ++k)
-          if (dough->load[k] != 0.0 || dough->previousLoad[k] != 0.0) yd[v + static_cast<int>(k)] += dough->loadAt(k, t) / nodeMass;
+          if (dough->load[k] != 0.0 || dough->previousLoad[k] != 0.0)
+            yd[v + static_cast<int>(k)] += dough->loadAt(k, t) / nodeMass;
         return status;
       },
       [dough](double, const double* y, SparseMatrix& J) { return dough->dynamics->jacobian(y, J); }, options);
 
   for (const TrayWall& w : g.walls)
-    workCell_.walls.push_back({w.lower, Vec2(w.upper.x(), w.lower.y()), w.upper, Vec2(w.lower.x(), w.upper.y())});
+    workCell_.walls.push_back(
+        {w.lower, Vec2(w.upper.x(), w.lower.y()), w.upper, Vec2(w.lower.x(), w.upper.y())});
   workCell_.path = dough_->schedule->path();
   workCell_.fingertipRadius = g.fingertipRadius;
   workCell_.pick = g.pickPosition;
@@ -234,7 +241,8 @@ void PickAndPlaceEngine::placeFingers(double t, double h) {
     const int v = dough_->dynamics->velocityOffset();
     for (size_t k = 0; k < boundary.size(); ++k) boundary[k] += h * y.segment<2>(v + 2 * mesh_.boundary[k]);
   }
-  const double slideSpeed = (g.openRadius - g.fingertipRadius) / g.closeTime;  // m/s: full travel in the close time
+  const double slideSpeed =
+      (g.openRadius - g.fingertipRadius) / g.closeTime;  // m/s: full travel in the close time
   const bool walls = schedule.wallsActive(t);
   for (size_t f = 0; f < fingers_.size(); ++f) {
     Finger& finger = fingers_[f];
@@ -248,7 +256,8 @@ void PickAndPlaceEngine::placeFingers(double t, double h) {
       if (!finger.touching) rho = std::max(g.fingertipRadius, rho - slideSpeed * h);
       // Onto the surface: a pressed finger follows it, a closing one stops on it.
       for (int it = 0; it < kFollowIterations; ++it) {
-        const ContactGeometry c = fingerBoundaryContact(boundary, hand + rho * finger.axis, g.fingertipRadius, kQueryMargin);
+        const ContactGeometry c =
+            fingerBoundaryContact(boundary, hand + rho * finger.axis, g.fingertipRadius, kQueryMargin);
         if (!c.found || (!finger.touching && c.separation > 0.0)) break;
         const double alongSlide = std::max(0.2, c.normal.dot(finger.axis));
         rho -= c.separation / alongSlide;
@@ -260,11 +269,13 @@ void PickAndPlaceEngine::placeFingers(double t, double h) {
       const Vec2 c = hand + r * finger.axis;
       if (walls)
         for (const TrayWall& w : g.walls)
-          if (const ContactGeometry wc = fingerWallContact(w, c, g.fingertipRadius, kQueryMargin); wc.found && wc.separation < 0.0)
+          if (const ContactGeometry wc = fingerWallContact(w, c, g.fingertipRadius, kQueryMargin);
+              wc.found && wc.separation < 0.0)
             return true;
       for (size_t o = 0; o < fingers_.size(); ++o)
         if (o != f)
-          if (const ContactGeometry fc = fingerFingerContact(c, fingers_[o].centre, g.fingertipRadius, kQueryMargin);
+          if (const ContactGeometry fc =
+                  fingerFingerContact(c, fingers_[o].centre, g.fingertipRadius, kQueryMargin);
               fc.found && fc.separation < 0.0)
             return true;
       return false;
@@ -280,11 +291,13 @@ void PickAndPlaceEngine::placeFingers(double t, double h) {
     }
     finger.rho = rho;
     finger.centre = hand + rho * finger.axis;
-    const std::vector<ContactGeometry> all = fingerBoundaryContacts(boundary, finger.centre, g.fingertipRadius, kQueryMargin);
+    const std::vector<ContactGeometry> all =
+        fingerBoundaryContacts(boundary, finger.centre, g.fingertipRadius, kQueryMargin);
     finger.contact = ContactGeometry();
     for (const ContactGeometry& c : all)
       if (!finger.contact.found || c.separation < finger.contact.separation) finger.contact = c;
-    if (finger.touching && !(finger.contact.found && finger.contact.separation <= kTouching)) finger.touching = false;
+    if (finger.touching && !(finger.contact.found && finger.contact.separation <= kTouching))
+      finger.touching = false;
     finger.patch.clear();
     finger.patchWeights.clear();
     if (finger.touching) {
@@ -319,7 +332,7 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
   std::fill(dough_->load.begin(), dough_->load.end(), 0.0);
   dough_->loadStart = t - h;
   dough_->loadStep = h;
-  const double gripCommand = g.gripForce * schedule.gripShare(t);      // N
+  const double gripCommand = g.gripForce * schedule.gripShare(t);           // N
   const double weight = mass_ * g.gravity / 3.0 * schedule.weightShare(t);  // N per finger
   const double mu = g.frictionCoefficient;
   // Critical damping of the rigid mode of a third of the object on the stick spring.
@@ -337,8 +350,10 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
     auto grab = [&] {
       double best = 1e300;
       for (int b : mesh_.boundary)
-        if (const double d = (y.segment<2>(2 * b) - finger.patchPoint).squaredNorm(); d < best) best = d, finger.anchorNode = b;
-      finger.anchorOffset = y.segment<2>(2 * finger.anchorNode) - finger.centre;  // the slide is measured from here
+        if (const double d = (y.segment<2>(2 * b) - finger.patchPoint).squaredNorm(); d < best)
+          best = d, finger.anchorNode = b;
+      finger.anchorOffset =
+          y.segment<2>(2 * finger.anchorNode) - finger.centre;  // the slide is measured from here
     };
     if (!finger.anchored) {
       finger.anchored = true;
@@ -351,13 +366,15 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
     // The rate from the node's velocity in the state and the fingertip's over the step (smooth, unlike
     // differences of the slide, which carry the surface-following's micrometre corrections).
     const Vec2 fingerVelocity = (finger.centre - finger.lastCentre) / h;
-    const Vec2 rateT = (Vec2(y.segment<2>(vOffset + 2 * finger.anchorNode)) - fingerVelocity).dot(tangent) * tangent;
+    const Vec2 rateT =
+        (Vec2(y.segment<2>(vOffset + 2 * finger.anchorNode)) - fingerVelocity).dot(tangent) * tangent;
     const Vec2 stick = -g.stickStiffness * slideT - stickDamping * rateT;  // N, tangential, on the dough
     double pad = gripCommand;  // N, normal load on the fingertip pad
     Vec2 servoTangential = Vec2::Zero();
     const bool attached = g.pad == PadType::Attached;
     const bool servoing = g.shapeControl && gripCommand > 0.0;
-    Vec2 servo = Vec2::Zero();  // N, the shape servo: a PD pulling the held node to its original place carried with the hand
+    Vec2 servo = Vec2::Zero();  // N, the shape servo: a PD pulling the held node to its original place
+                                // carried with the hand
     if (servoing) {
       const Vec2 error = y.segment<2>(2 * finger.servoNode) - (hand + finger.servoRest);
       const Vec2 handVelocity = (hand - schedule.handCentre(t - h)) / h;
@@ -380,7 +397,8 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
       const double capacity = mu * pad;
       const double budget = std::sqrt(std::max(0.0, capacity * capacity - weight * weight)) - stick.norm();
       servoTangential = servo.dot(tangent) * tangent;
-      if (servoTangential.norm() > std::max(0.0, budget)) servoTangential *= std::max(0.0, budget) / servoTangential.norm();
+      if (servoTangential.norm() > std::max(0.0, budget))
+        servoTangential *= std::max(0.0, budget) / servoTangential.norm();
     }
     if (!attached) pad = std::max(pad, 0.0);  // a friction pad only pushes
     const double capacity = mu * pad;
@@ -393,8 +411,9 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
       inPlane.setZero();
       if (droppedFinger_ < 0) {
         droppedFinger_ = static_cast<int>(f);
-        message_ = "the object slipped out of the grip at t = " + fmt(t, 6) + " s: finger " + std::to_string(f) +
-                   " carries " + fmt(weight) + " N of weight with mu N = " + fmt(capacity) + " N";
+        message_ = "the object slipped out of the grip at t = " + fmt(t, 6) + " s: finger " +
+                   std::to_string(f) + " carries " + fmt(weight) +
+                   " N of weight with mu N = " + fmt(capacity) + " N";
       }
     } else {
       const double available = std::sqrt(capacity * capacity - weight * weight);
@@ -449,18 +468,22 @@ void PickAndPlaceEngine::measurePenetration(double t) {
       stats_.maxFingerDoughPenetrationTime = t;
     }
     for (size_t o = f + 1; o < fingers_.size(); ++o) {
-      const ContactGeometry fc = fingerFingerContact(finger.centre, fingers_[o].centre, g.fingertipRadius, kQueryMargin);
-      if (fc.found) stats_.maxFingerFingerPenetration = std::max(stats_.maxFingerFingerPenetration, -fc.separation);
+      const ContactGeometry fc =
+          fingerFingerContact(finger.centre, fingers_[o].centre, g.fingertipRadius, kQueryMargin);
+      if (fc.found)
+        stats_.maxFingerFingerPenetration = std::max(stats_.maxFingerFingerPenetration, -fc.separation);
     }
     if (!walls) continue;
     for (const TrayWall& w : g.walls) {
       const ContactGeometry wc = fingerWallContact(w, finger.centre, g.fingertipRadius, kQueryMargin);
-      if (wc.found) stats_.maxFingerWallPenetration = std::max(stats_.maxFingerWallPenetration, -wc.separation);
+      if (wc.found)
+        stats_.maxFingerWallPenetration = std::max(stats_.maxFingerWallPenetration, -wc.separation);
     }
   }
   if (walls)
     for (const TrayWall& w : g.walls)
-      for (const Vec2& p : boundary) stats_.maxDoughWallPenetration = std::max(stats_.maxDoughWallPenetration, pointWallDepth(w, p));
+      for (const Vec2& p : boundary)
+        stats_.maxDoughWallPenetration = std::max(stats_.maxDoughWallPenetration, pointWallDepth(w, p));
 }
 
 bool PickAndPlaceEngine::macroStep(double h) {
@@ -499,7 +522,8 @@ bool PickAndPlaceEngine::checkState() {
     const double moved = (y.segment<2>(2 * n) - (mesh_.nodes[n] + hand - restCentroid_)).norm();
     if (moved > 10.0 * objectSize_) {
       status_ = RunStatus::Diverged;
-      message_ = "the object exploded at t = " + fmt(t_, 6) + " s: node " + std::to_string(n) + " moved " + fmt(moved) + " m";
+      message_ = "the object exploded at t = " + fmt(t_, 6) + " s: node " + std::to_string(n) + " moved " +
+                 fmt(moved) + " m";
       return false;
     }
   }
@@ -561,7 +585,8 @@ void PickAndPlaceEngine::record(bool frameToo) {
 }
 
 RunStatus PickAndPlaceEngine::advanceTo(double tRequested) {
-  if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished) return status_;
+  if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished)
+    return status_;
   // The run ends with the operation, or earlier when the integrator's end time says so (rheoshape-cli
   // --t-end), like a shaping run.
   const double end = std::min(scenario_.gripper.duration, scenario_.integrator.tEnd);
@@ -620,7 +645,8 @@ double minimumHoldingGripForce(const Scenario& scenario, double lo, double hi, d
     // The weight is on the fingertips from lift to the end of lower.
     const RunStatus status = engine.advanceTo(GripperSchedule(s.gripper).start(GripPhase::Open));
     if (engine.statistics().slipped) return false;  // a slip, or the object fell (status Error)
-    if (status == RunStatus::Diverged || status == RunStatus::Error) throw std::runtime_error(engine.message());
+    if (status == RunStatus::Diverged || status == RunStatus::Error)
+      throw std::runtime_error(engine.message());
     return true;
   };
   if (!holds(hi)) throw std::runtime_error("the grip force " + fmt(hi) + " N does not hold the object");

@@ -47,17 +47,18 @@ namespace rheo {
 
 /// What a pick-and-place run measured besides the recording.
 struct GraspStatistics {
-  double maxFingerDoughPenetration = 0.0;  // m, largest overlap of a fingertip into the dough
+  double maxFingerDoughPenetration = 0.0;      // m, largest overlap of a fingertip into the dough
   double maxFingerDoughPenetrationTime = 0.0;  // s, when it happened
-  double maxFingerWallPenetration = 0.0;   // m, fingertip into a tray wall (while the walls count)
-  double maxFingerFingerPenetration = 0.0; // m
-  double maxDoughWallPenetration = 0.0;    // m, a boundary node inside a tray wall (while the walls count)
-  double maxActionReactionError = 0.0;     // N, largest |sum of the loads a finger put on the nodes + force on the finger|
+  double maxFingerWallPenetration = 0.0;       // m, fingertip into a tray wall (while the walls count)
+  double maxFingerFingerPenetration = 0.0;     // m
+  double maxDoughWallPenetration = 0.0;  // m, a boundary node inside a tray wall (while the walls count)
+  double maxActionReactionError =
+      0.0;  // N, largest |sum of the loads a finger put on the nodes + force on the finger|
   bool slipped = false;
-  double firstSlipTime = -1.0;             // s, first macro step in which a finger slipped
-  int firstSlipFinger = -1;                // the finger (0, 1, 2) that slipped first
-  long wallStops = 0;                      // macro steps x fingers in which a wall or another finger stopped a finger
-  Vec2 fingerImpulse = Vec2::Zero();       // N s, time integral of the sum of the forces on the fingers
+  double firstSlipTime = -1.0;  // s, first macro step in which a finger slipped
+  int firstSlipFinger = -1;     // the finger (0, 1, 2) that slipped first
+  long wallStops = 0;           // macro steps x fingers in which a wall or another finger stopped a finger
+  Vec2 fingerImpulse = Vec2::Zero();  // N s, time integral of the sum of the forces on the fingers
 };
 
 /// The engine behind Simulation for ScenarioType::PickAndPlace (also used alone by tests).

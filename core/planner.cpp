@@ -34,9 +34,9 @@ std::string formatNumber(double v) {
 
 /// One contact's term of eq. 15 and its derivative (eq. 17) along the curve.
 struct ContactTerm {
-  Vec2 p;                      // m, the contact
-  const ClosedCurve* curve;    // the desired curve
-  Vec2 w;                      // diagonal of W
+  Vec2 p;                    // m, the contact
+  const ClosedCurve* curve;  // the desired curve
+  Vec2 w;                    // diagonal of W
 
   double energy(double s) const {
     const Vec2 e = p - curve->point(s);

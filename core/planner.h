@@ -14,9 +14,9 @@ struct PlannerOptions {
 };
 
 struct PlanResult {
-  std::vector<double> sigma;     // sigma_i in [0, 1), one per contact
-  std::vector<Vec2> targets;     // c(sigma_i), m
-  double energy = 0.0;           // Pi at the optimum, m^2 (times the weights)
+  std::vector<double> sigma;  // sigma_i in [0, 1), one per contact
+  std::vector<Vec2> targets;  // c(sigma_i), m
+  double energy = 0.0;        // Pi at the optimum, m^2 (times the weights)
 };
 
 /// Solves eq. 16 with NLopt (gradient-based, from the best seed of a coarse scan per contact).

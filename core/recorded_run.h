@@ -11,13 +11,15 @@ namespace rheo {
 
 /// What the recording itself does not hold.
 struct RecordedRunInfo {
-  RunStatus status = RunStatus::Finished;  // Diverged/Error keep the message; anything else counts as finished
+  RunStatus status =
+      RunStatus::Finished;  // Diverged/Error keep the message; anything else counts as finished
   std::string message;
   long steps = 0;  // integrator steps the original run took
 };
 
 /// Throws ScenarioError when the scenario cannot be built (as Simulation(scenario, Preview) does).
 /// The state (snapshot) is the last recorded frame's; time() is the last sample's.
-std::unique_ptr<Engine> makeRecordedEngine(const Scenario& scenario, Recording recording, RecordedRunInfo info);
+std::unique_ptr<Engine> makeRecordedEngine(const Scenario& scenario, Recording recording,
+                                           RecordedRunInfo info);
 
 }  // namespace rheo

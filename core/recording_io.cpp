@@ -78,8 +78,9 @@ public:
   /// A count of items of at least itemBytes each, refused when the rest of the file cannot hold them.
   std::size_t count(std::uint64_t n, std::size_t itemBytes, const char* what) {
     if (n > left() / itemBytes)
-      throw RecordingFormatError("recording: corrupt " + std::string(what) + " count " + std::to_string(n) + " at byte " +
-                                 std::to_string(pos_) + " (only " + std::to_string(left()) + " bytes left)");
+      throw RecordingFormatError("recording: corrupt " + std::string(what) + " count " + std::to_string(n) +
+                                 " at byte " + std::to_string(pos_) + " (only " + std::to_string(left()) +
+                                 " bytes left)");
     return static_cast<std::size_t>(n);
   }
   std::vector<float> floats(const char* what) {
@@ -91,13 +92,15 @@ public:
 private:
   void need(std::size_t n, const char* what) {
     if (n > left())
-      throw RecordingFormatError("recording: truncated: " + std::string(what) + " at byte " + std::to_string(pos_) +
-                                 " needs " + std::to_string(n) + " bytes, the file has " + std::to_string(in_.size()));
+      throw RecordingFormatError("recording: truncated: " + std::string(what) + " at byte " +
+                                 std::to_string(pos_) + " needs " + std::to_string(n) +
+                                 " bytes, the file has " + std::to_string(in_.size()));
   }
   std::uint64_t little(int n, const char* what) {
     const std::string_view b = bytes(static_cast<std::size_t>(n), what);
     std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v |= std::uint64_t(static_cast<unsigned char>(b[static_cast<std::size_t>(i)])) << (8 * i);
+    for (int i = 0; i < n; ++i)
+      v |= std::uint64_t(static_cast<unsigned char>(b[static_cast<std::size_t>(i)])) << (8 * i);
     return v;
   }
   std::string_view in_;
@@ -105,12 +108,14 @@ private:
 };
 
 void writeSample(Writer& w, const Sample& s) {
-  for (double v : {s.t, s.rmsError, s.area, s.areaError, s.boundaryError, s.pose.x(), s.pose.y(), s.pose.z()}) w.f64(v);
+  for (double v : {s.t, s.rmsError, s.area, s.areaError, s.boundaryError, s.pose.x(), s.pose.y(), s.pose.z()})
+    w.f64(v);
   w.count(s.contactForce.size());
   for (const auto& f : s.contactForce) w.f64(f.x()), w.f64(f.y());
   w.count(s.fingers.size());
   for (const FingerSample& f : s.fingers) {
-    for (double v : {f.position.x(), f.position.y(), f.force.x(), f.force.y(), f.normal, f.tangential}) w.f64(v);
+    for (double v : {f.position.x(), f.position.y(), f.force.x(), f.force.y(), f.normal, f.tangential})
+      w.f64(v);
     w.u8(f.slip ? 1 : 0);
   }
 }
@@ -169,8 +174,8 @@ Recording decodeRecording(std::string_view bytes) {
     throw RecordingFormatError("recording: not a RheoShape recording (bad header)");
   const std::uint32_t version = r.u32("version");
   if (version != kRecordingFormatVersion)
-    throw RecordingFormatError("recording: unsupported version " + std::to_string(version) + " (this build reads version " +
-                               std::to_string(kRecordingFormatVersion) + ")");
+    throw RecordingFormatError("recording: unsupported version " + std::to_string(version) +
+                               " (this build reads version " + std::to_string(kRecordingFormatVersion) + ")");
   Recording recording;
   recording.samples.resize(r.count(r.u64("sample count"), kMinSampleBytes, "sample"));
   for (Sample& s : recording.samples) s = readSample(r);
@@ -182,8 +187,10 @@ Recording decodeRecording(std::string_view bytes) {
     f.armAngles = r.floats("frame arm angles");
     f.fingers = r.floats("frame fingers");
   }
-  if (r.bytes(kTrailer.size(), "end marker") != kTrailer) throw RecordingFormatError("recording: corrupt end marker");
-  if (r.left() != 0) throw RecordingFormatError("recording: " + std::to_string(r.left()) + " unexpected bytes after the end");
+  if (r.bytes(kTrailer.size(), "end marker") != kTrailer)
+    throw RecordingFormatError("recording: corrupt end marker");
+  if (r.left() != 0)
+    throw RecordingFormatError("recording: " + std::to_string(r.left()) + " unexpected bytes after the end");
   return recording;
 }
 

@@ -49,14 +49,20 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& A) {
     for (std::int64_t p = outer[c]; p < outer[c + 1]; ++p) {
       const std::int64_t r = inner[p];
       if (r < n) {  // x rows: [I  -gamma I  0]
-        if (c == r) xIdentity_[r] = p;
-        else if (c == n + r) xGamma_[r] = p;
-        else mustBeZero_.push_back(p);
+        if (c == r)
+          xIdentity_[r] = p;
+        else if (c == n + r)
+          xGamma_[r] = p;
+        else
+          mustBeZero_.push_back(p);
       } else if (r < 2 * n) {
         const int i = static_cast<int>(r - n);
-        if (c < n) vx_.push_back({p, i, static_cast<int>(c)});
-        else if (c < 2 * n) vv_.push_back({p, i, static_cast<int>(c - n)});
-        else vsOf[c - 2 * n].push_back({p, i, static_cast<int>(c - 2 * n)});
+        if (c < n)
+          vx_.push_back({p, i, static_cast<int>(c)});
+        else if (c < 2 * n)
+          vv_.push_back({p, i, static_cast<int>(c - n)});
+        else
+          vsOf[c - 2 * n].push_back({p, i, static_cast<int>(c - 2 * n)});
       } else {
         const std::int64_t k = r - 2 * n;
         if (c < 2 * n) {
@@ -93,7 +99,8 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& A) {
     kp_[j + 1] = static_cast<int>(ki_.size());
   }
   const auto kPosition = [this](int i, int j) {
-    return static_cast<int>(std::lower_bound(ki_.begin() + kp_[j], ki_.begin() + kp_[j + 1], i) - ki_.begin());
+    return static_cast<int>(std::lower_bound(ki_.begin() + kp_[j], ki_.begin() + kp_[j + 1], i) -
+                            ki_.begin());
   };
   kOfVv_.clear();
   kOfVx_.clear();
@@ -145,7 +152,8 @@ bool ReducedNewtonSolver::setup(const Eigen::Map<const Sparse>& A) {
   for (size_t e = 0; e < vv_.size(); ++e) kx_[kOfVv_[e]] += a_[vv_[e].a];
   for (size_t e = 0; e < vx_.size(); ++e) kx_[kOfVx_[e]] += gamma_ * a_[vx_[e].a];
   for (size_t jj = 0; jj < msv_.size(); ++jj)
-    msvValue_[jj] = (msv_[jj].sx >= 0 ? gamma_ * a_[msv_[jj].sx] : 0.0) + (msv_[jj].sv >= 0 ? a_[msv_[jj].sv] : 0.0);
+    msvValue_[jj] =
+        (msv_[jj].sx >= 0 ? gamma_ * a_[msv_[jj].sx] : 0.0) + (msv_[jj].sv >= 0 ? a_[msv_[jj].sv] : 0.0);
   for (size_t k = 0; k < states_.size(); ++k) {
     const InternalState& s = states_[k];
     dInv_[k] = 1.0 / a_[s.diagonal];
@@ -164,10 +172,12 @@ bool ReducedNewtonSolver::factor() {
   // Refactor with the old pivot order while gamma stays within a factor of 10 of the gamma that
   // order was chosen for (K ~ I for tiny gamma, so its pivots say little about K at large gamma),
   // and while KLU's condition estimate stays sane (SUNDIALS' own KLU solver makes the same test).
-  if (klu.numeric && !(gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_)) klu_free_numeric(&klu.numeric, &klu.common);
+  if (klu.numeric && !(gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_))
+    klu_free_numeric(&klu.numeric, &klu.common);
   if (klu.numeric) {
-    const bool refactored = klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
-                            klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1;
+    const bool refactored =
+        klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
+        klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1;
     static const double threshold = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
     if (refactored && klu.common.rcond >= threshold) return true;
     klu_free_numeric(&klu.numeric, &klu.common);

@@ -42,10 +42,10 @@ private:
     std::int64_t a;  // position in A
     int row, col;    // within their blocks
   };
-  struct InternalState {  // one s_k: its column of A_vs and its row of A_sx / A_sv
-    int begin, end;       // its A_vs entries in vs_
-    int msvBegin, msvEnd; // its merged row of gamma A_sx + A_sv in msv_ (one per velocity column)
-    int kBegin;           // (end - begin) x (msvEnd - msvBegin) positions in K, row-major, in kOfCoupling_
+  struct InternalState {    // one s_k: its column of A_vs and its row of A_sx / A_sv
+    int begin, end;         // its A_vs entries in vs_
+    int msvBegin, msvEnd;   // its merged row of gamma A_sx + A_sv in msv_ (one per velocity column)
+    int kBegin;             // (end - begin) x (msvEnd - msvBegin) positions in K, row-major, in kOfCoupling_
     std::int64_t diagonal;  // position of A_ss(k, k)
   };
   struct MsvEntry {
@@ -58,10 +58,10 @@ private:
 
   int n_;
   std::int64_t nonZeros_ = -1;            // A's, at analysis
-  std::vector<std::int64_t> xIdentity_;  // positions of A_xx(i, i)
-  std::vector<std::int64_t> xGamma_;     // positions of A_xv(i, i)
-  std::vector<std::int64_t> mustBeZero_; // any other x-row or off-diagonal s-s entry
-  std::vector<Entry> vv_, vx_, vs_;      // row/col within blocks: vv (i, j), vx (i, j), vs (i, k)
+  std::vector<std::int64_t> xIdentity_;   // positions of A_xx(i, i)
+  std::vector<std::int64_t> xGamma_;      // positions of A_xv(i, i)
+  std::vector<std::int64_t> mustBeZero_;  // any other x-row or off-diagonal s-s entry
+  std::vector<Entry> vv_, vx_, vs_;       // row/col within blocks: vv (i, j), vx (i, j), vs (i, k)
   std::vector<MsvEntry> msv_;
   std::vector<InternalState> states_;
   std::vector<int> kOfVv_, kOfVx_, kOfCoupling_;  // positions in K's values
@@ -73,10 +73,10 @@ private:
   std::unique_ptr<Klu> klu_;
 
   // Values of the last setup.
-  std::vector<double> a_;       // A's values
+  std::vector<double> a_;  // A's values
   double gamma_ = 0.0;
-  double pivotGamma_ = 0.0;     // the gamma of the last factorisation from scratch
-  std::vector<double> dInv_;    // 1 / A_ss,kk
+  double pivotGamma_ = 0.0;   // the gamma of the last factorisation from scratch
+  std::vector<double> dInv_;  // 1 / A_ss,kk
   std::vector<double> msvValue_;
   mutable std::vector<double> t_, dv_;
 };

@@ -4,8 +4,8 @@
 // and key names (so every message can name the exact JSON path), the second checks the values of
 // the finished struct against the documented limits. Keeping the limits in one place, on the
 // struct, keeps them in step with the format document.
-#include "core/json_messages.h"
 #include "core/scenario.h"
+#include "core/json_messages.h"
 
 #include "core/mesh.h"
 
@@ -45,12 +45,12 @@ constexpr int kMinBoundaryNodes = 3;
 constexpr int kMaxBoundaryNodes = 20000;
 constexpr long long kMaxTotalNodes = 200000;
 constexpr std::size_t kMaxShapePoints = 10000;
-constexpr double kMaxEndTime = 1e5;              // s
-constexpr double kMinSamplePeriod = 1e-5;        // s
-constexpr double kMaxSamples = 1e7;              // time-series rows per run
-constexpr double kMaxFrameNodePositions = 2e8;   // frames x nodes (16 bytes each: 3.2 GB)
+constexpr double kMaxEndTime = 1e5;             // s
+constexpr double kMinSamplePeriod = 1e-5;       // s
+constexpr double kMaxSamples = 1e7;             // time-series rows per run
+constexpr double kMaxFrameNodePositions = 2e8;  // frames x nodes (16 bytes each: 3.2 GB)
 constexpr int kMaxSeedSamples = 100000;
-constexpr std::size_t kMaxNesting = 64;          // levels of arrays and objects
+constexpr std::size_t kMaxNesting = 64;  // levels of arrays and objects
 
 // ---------------------------------------------------------------------------------------------
 // Text for messages
@@ -62,7 +62,8 @@ std::string quoteText(const std::string& text) {
   constexpr std::size_t kMax = 60;
   const bool cut = text.size() > kMax;
   // Cutting may split a UTF-8 sequence: the replace handler turns a partial one into U+FFFD.
-  return Json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', true, Json::error_handler_t::replace) + (cut ? "..." : "");
+  return Json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', true, Json::error_handler_t::replace) +
+         (cut ? "..." : "");
 }
 
 // What a JSON value is, for "expected X, got Y". Containers are never dumped: they may be huge or deep.
@@ -83,9 +84,13 @@ std::string describe(const Json& v) {
 std::string child(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
-std::string element(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
+std::string element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
 
-[[noreturn]] void fail(const std::string& path, const std::string& message) { throw ScenarioError(path, message); }
+[[noreturn]] void fail(const std::string& path, const std::string& message) {
+  throw ScenarioError(path, message);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Unknown keys
@@ -194,7 +199,6 @@ private:
   std::vector<Frame> frames_;
 };
 
-
 Json parseDocument(const std::string& text) {
   if (text.size() > kMaxScenarioBytes)
     fail("", "too large (" + std::to_string(text.size()) + " bytes; a scenario may have at most 16 MiB)");
@@ -210,13 +214,16 @@ Json parseDocument(const std::string& text) {
     const std::string message = cleanJsonParserMessage(e.what());
     // The usual culprits: NaN, Infinity, 'single quotes' or bare words where a value goes.
     const std::string hint = message.find("invalid literal") != std::string::npos
-                                 ? "; JSON values are numbers, \"strings\", true, false, null, arrays and objects (no NaN or Infinity)"
+                                 ? "; JSON values are numbers, \"strings\", true, false, null, arrays and "
+                                   "objects (no NaN or Infinity)"
                                  : "";
     const std::string near = where.size() > 200 ? where.substr(0, 200) + "..." : where;
-    fail("", "not JSON: " + message + " (byte " + std::to_string(e.byte) + ")" + (near.empty() ? "" : ", near " + near) + hint);
+    fail("", "not JSON: " + message + " (byte " + std::to_string(e.byte) + ")" +
+                 (near.empty() ? "" : ", near " + near) + hint);
   } catch (const nlohmann::json::out_of_range& e) {
     // The lexer refuses numbers beyond the double range (1e999 would be inf).
-    fail(tracker.path(), "number out of range: " + cleanJsonParserMessage(e.what()) + "; numbers must be finite");
+    fail(tracker.path(),
+         "number out of range: " + cleanJsonParserMessage(e.what()) + "; numbers must be finite");
   } catch (const nlohmann::json::exception& e) {
     fail(tracker.path(), "not JSON: " + cleanJsonParserMessage(e.what()));
   }
@@ -273,7 +280,9 @@ const Json& toArray(const Json& v, const std::string& path) {
 Vec2 toVec2(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
     fail(path, "expected [x, y] (two numbers), got " +
-                   (v.is_array() ? "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values") : describe(v)));
+                   (v.is_array()
+                        ? "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values")
+                        : describe(v)));
   return Vec2(toNumber(v[0], path), toNumber(v[1], path));
 }
 
@@ -382,7 +391,8 @@ const KeyList& parametersOf(ShapeKind kind) {
 }
 
 std::string article(const std::string& kindName) {
-  return (kindName.empty() || std::string("aeiou").find(kindName[0]) == std::string::npos ? "a " : "an ") + kindName;
+  return (kindName.empty() || std::string("aeiou").find(kindName[0]) == std::string::npos ? "a " : "an ") +
+         kindName;
 }
 
 // Reads a shape on top of `spec` (the slot's default: the paper's circle or ellipse).
@@ -414,7 +424,8 @@ void readShape(const Json& v, const std::string& path, ShapeSpec& spec) {
   section.number("exponent", spec.exponent);
   section.integer("lobes", spec.lobes);
   section.number("amplitude", spec.amplitude);
-  if (const Json* points = section.find("points_m")) spec.points = toVec2List(*points, section.path("points_m"));
+  if (const Json* points = section.find("points_m"))
+    spec.points = toVec2List(*points, section.path("points_m"));
   section.integer("degree", spec.degree);
   section.vec2("center_m", spec.center);
   if (const Json* rotation = section.find("rotation_deg"))
@@ -487,7 +498,8 @@ void readMesh(const Json& v, const std::string& path, MeshSpec& mesh) {
   s.integer("boundary_nodes", mesh.boundaryNodes);
   if (const Json* rings = s.find("ring_nodes")) mesh.ringNodes = toIntList(*rings, s.path("ring_nodes"));
   s.text("file", mesh.file);
-  if (s.find("file") && mesh.file.empty()) fail(s.path("file"), "is empty (leave the key out to generate the mesh)");
+  if (s.find("file") && mesh.file.empty())
+    fail(s.path("file"), "is empty (leave the key out to generate the mesh)");
 }
 
 void readArm(const Json& v, const std::string& path, ArmParameters& arm) {
@@ -528,8 +540,8 @@ void readController(const Json& v, const std::string& path, ControllerSpec& c) {
   s.number("kd_per_s", c.kd);
   if (const Json* robust = s.find("robust")) {
     const Section r(*robust, s.path("robust"),
-                    {"enabled", "q_position_per_s2", "q_velocity", "lambda", "mass_uncertainty", "tension_uncertainty",
-                     "disturbance_floor_m_per_s2"});
+                    {"enabled", "q_position_per_s2", "q_velocity", "lambda", "mass_uncertainty",
+                     "tension_uncertainty", "disturbance_floor_m_per_s2"});
     r.boolean("enabled", c.robust.enabled);
     r.number("q_position_per_s2", c.robust.qPosition);
     r.number("q_velocity", c.robust.qVelocity);
@@ -548,7 +560,8 @@ void readPlanner(const Json& v, const std::string& path, PlannerOptions& p) {
 }
 
 void readIntegrator(const Json& v, const std::string& path, IntegratorSpec& i) {
-  const Section s(v, path, {"t_end_s", "sample_period_s", "frame_period_s", "rel_tol", "abs_tol_m", "max_step_s"});
+  const Section s(v, path,
+                  {"t_end_s", "sample_period_s", "frame_period_s", "rel_tol", "abs_tol_m", "max_step_s"});
   s.number("t_end_s", i.tEnd);
   s.number("sample_period_s", i.samplePeriod);
   s.number("frame_period_s", i.framePeriod);
@@ -558,16 +571,39 @@ void readIntegrator(const Json& v, const std::string& path, IntegratorSpec& i) {
 }
 
 void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
-  const Section s(v, path, {"pad", "friction_coefficient", "grip_force_N", "gravity_m_per_s2", "fingertip_radius_m",
-                            "shape_control", "pick_position_m", "place_position_m", "duration_s", "open_radius_m",
-                            "waypoints_m", "approach_s", "close_s", "squeeze_s", "lift_s", "carry_s", "lower_s",
-                            "open_s", "walls_m", "penetration_tolerance_m", "shape_kp_N_per_m",
-                            "shape_kd_Ns_per_m", "stick_stiffness_N_per_m", "macro_step_s"});
+  const Section s(v, path,
+                  {"pad",
+                   "friction_coefficient",
+                   "grip_force_N",
+                   "gravity_m_per_s2",
+                   "fingertip_radius_m",
+                   "shape_control",
+                   "pick_position_m",
+                   "place_position_m",
+                   "duration_s",
+                   "open_radius_m",
+                   "waypoints_m",
+                   "approach_s",
+                   "close_s",
+                   "squeeze_s",
+                   "lift_s",
+                   "carry_s",
+                   "lower_s",
+                   "open_s",
+                   "walls_m",
+                   "penetration_tolerance_m",
+                   "shape_kp_N_per_m",
+                   "shape_kd_Ns_per_m",
+                   "stick_stiffness_N_per_m",
+                   "macro_step_s"});
   if (const Json* pad = s.find("pad")) {
     const std::string name = toText(*pad, s.path("pad"));
-    if (name == "friction") g.pad = PadType::Friction;
-    else if (name == "attached") g.pad = PadType::Attached;
-    else fail(s.path("pad"), "unknown pad " + quoteText(name) + " (known pads: friction, attached)");
+    if (name == "friction")
+      g.pad = PadType::Friction;
+    else if (name == "attached")
+      g.pad = PadType::Attached;
+    else
+      fail(s.path("pad"), "unknown pad " + quoteText(name) + " (known pads: friction, attached)");
   }
   s.number("friction_coefficient", g.frictionCoefficient);
   s.number("grip_force_N", g.gripForce);
@@ -589,13 +625,15 @@ void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
   if (const Json* walls = s.find("walls_m")) {
     // Each wall is [[x_min, y_min], [x_max, y_max]].
     const std::string wallsPath = s.path("walls_m");
-    if (!walls->is_array()) fail(wallsPath, "expected an array of walls [[x_min, y_min], [x_max, y_max]], got " + describe(*walls));
+    if (!walls->is_array())
+      fail(wallsPath, "expected an array of walls [[x_min, y_min], [x_max, y_max]], got " + describe(*walls));
     g.walls.clear();
     for (std::size_t k = 0; k < walls->size(); ++k) {
       const std::string wallPath = element(wallsPath, k);
       const std::vector<Vec2> corners = toVec2List((*walls)[k], wallPath);
-      if (corners.size() != 2) fail(wallPath, "expected two corners [[x_min, y_min], [x_max, y_max]], got " +
-                                                  std::to_string(corners.size()));
+      if (corners.size() != 2)
+        fail(wallPath,
+             "expected two corners [[x_min, y_min], [x_max, y_max]], got " + std::to_string(corners.size()));
       g.walls.push_back(TrayWall{corners[0], corners[1]});
     }
   }
@@ -606,7 +644,9 @@ void readGripper(const Json& v, const std::string& path, GripperSpec& g) {
   s.number("macro_step_s", g.macroStep);
 }
 
-std::string typeName(ScenarioType type) { return type == ScenarioType::PickAndPlace ? "pick_and_place" : "shaping"; }
+std::string typeName(ScenarioType type) {
+  return type == ScenarioType::PickAndPlace ? "pick_and_place" : "shaping";
+}
 
 // ---------------------------------------------------------------------------------------------
 // Value checks on the finished struct. Comparisons are written so that NaN fails them.
@@ -614,14 +654,22 @@ std::string typeName(ScenarioType type) { return type == ScenarioType::PickAndPl
 void require(bool ok, const std::string& path, const std::string& message) {
   if (!ok) fail(path, message);
 }
-void requirePositive(double x, const std::string& path) { require(x > 0.0, path, "must be > 0, got " + numberText(x)); }
-void requireFinite(double x, const std::string& path) { require(std::isfinite(x), path, "must be a finite number"); }
-void requireFinite(const Vec2& p, const std::string& path) { require(p.allFinite(), path, "must be finite numbers"); }
+void requirePositive(double x, const std::string& path) {
+  require(x > 0.0, path, "must be > 0, got " + numberText(x));
+}
+void requireFinite(double x, const std::string& path) {
+  require(std::isfinite(x), path, "must be a finite number");
+}
+void requireFinite(const Vec2& p, const std::string& path) {
+  require(p.allFinite(), path, "must be finite numbers");
+}
 
 void validateShape(const ShapeSpec& spec, const std::string& path) {
   if (spec.points.size() > kMaxShapePoints)
-    fail(child(path, "points_m"), std::to_string(spec.points.size()) + " points; at most " + std::to_string(kMaxShapePoints));
-  for (std::size_t k = 0; k < spec.points.size(); ++k) requireFinite(spec.points[k], element(child(path, "points_m"), k));
+    fail(child(path, "points_m"),
+         std::to_string(spec.points.size()) + " points; at most " + std::to_string(kMaxShapePoints));
+  for (std::size_t k = 0; k < spec.points.size(); ++k)
+    requireFinite(spec.points[k], element(child(path, "points_m"), k));
   requireFinite(spec.center, child(path, "center_m"));
   requireFinite(spec.rotation, child(path, "rotation_deg"));
   std::unique_ptr<ClosedCurve> curve;
@@ -652,13 +700,15 @@ void validateMaterial(const Material& m, const std::string& path) {
 // Checks the generated mesh's counts; returns the number of nodes.
 long long validateMeshCounts(const MeshSpec& mesh) {
   const std::string path = "object.mesh";
-  require(mesh.boundaryNodes >= kMinBoundaryNodes && mesh.boundaryNodes <= kMaxBoundaryNodes, child(path, "boundary_nodes"),
-          "must be in [" + std::to_string(kMinBoundaryNodes) + ", " + std::to_string(kMaxBoundaryNodes) + "], got " +
-              std::to_string(mesh.boundaryNodes));
+  require(mesh.boundaryNodes >= kMinBoundaryNodes && mesh.boundaryNodes <= kMaxBoundaryNodes,
+          child(path, "boundary_nodes"),
+          "must be in [" + std::to_string(kMinBoundaryNodes) + ", " + std::to_string(kMaxBoundaryNodes) +
+              "], got " + std::to_string(mesh.boundaryNodes));
   long long total = 1 + static_cast<long long>(mesh.boundaryNodes);  // the centre node and the boundary
   for (std::size_t r = 0; r < mesh.ringNodes.size(); ++r) {
     const std::string ringPath = element(child(path, "ring_nodes"), r);
-    require(mesh.ringNodes[r] >= 3, ringPath, "a ring needs at least 3 nodes, got " + std::to_string(mesh.ringNodes[r]));
+    require(mesh.ringNodes[r] >= 3, ringPath,
+            "a ring needs at least 3 nodes, got " + std::to_string(mesh.ringNodes[r]));
     total += mesh.ringNodes[r];
     require(total <= kMaxTotalNodes, child(path, "ring_nodes"),
             "the mesh would have more than " + std::to_string(kMaxTotalNodes) + " nodes");
@@ -681,21 +731,24 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
   const std::string path = "actuators";
   require(a.count >= 1, child(path, "count"), "needs at least 1 actuator, got " + std::to_string(a.count));
   require(a.count <= boundaryNodes, child(path, "count"),
-          std::to_string(a.count) + " actuators but the boundary has " + std::to_string(boundaryNodes) + " nodes");
+          std::to_string(a.count) + " actuators but the boundary has " + std::to_string(boundaryNodes) +
+              " nodes");
   requireFinite(a.firstAngleDeg, child(path, "first_angle_deg"));
   if (!a.nodes.empty()) {
     require(static_cast<int>(a.nodes.size()) == a.count, child(path, "count"),
-            std::to_string(a.count) + " actuators but actuators.nodes lists " + std::to_string(a.nodes.size()) + " nodes");
+            std::to_string(a.count) + " actuators but actuators.nodes lists " +
+                std::to_string(a.nodes.size()) + " nodes");
     std::vector<int> firstUse(static_cast<std::size_t>(boundaryNodes), -1);
     for (std::size_t k = 0; k < a.nodes.size(); ++k) {
       const std::string nodePath = element(child(path, "nodes"), k);
       const int node = a.nodes[k];
       require(node >= 0 && node < boundaryNodes, nodePath,
-              "boundary node " + std::to_string(node) + " out of range (the boundary has " + std::to_string(boundaryNodes) +
-                  " nodes, 0 to " + std::to_string(boundaryNodes - 1) + ")");
+              "boundary node " + std::to_string(node) + " out of range (the boundary has " +
+                  std::to_string(boundaryNodes) + " nodes, 0 to " + std::to_string(boundaryNodes - 1) + ")");
       int& first = firstUse[static_cast<std::size_t>(node)];
       require(first < 0, nodePath,
-              "boundary node " + std::to_string(node) + " is already held by actuators.nodes[" + std::to_string(first) + "]");
+              "boundary node " + std::to_string(node) + " is already held by actuators.nodes[" +
+                  std::to_string(first) + "]");
       first = static_cast<int>(k);
     }
   }
@@ -703,9 +756,11 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
   if (!a.bases.empty()) {
     require(static_cast<int>(a.bases.size()) == a.count, child(path, "bases"),
             std::to_string(a.bases.size()) + " bases for " + std::to_string(a.count) + " actuators");
-    for (std::size_t k = 0; k < a.bases.size(); ++k) requireFinite(a.bases[k], element(child(path, "bases"), k));
+    for (std::size_t k = 0; k < a.bases.size(); ++k)
+      requireFinite(a.bases[k], element(child(path, "bases"), k));
   }
-  require(a.elbowSign == 1 || a.elbowSign == -1, child(path, "elbow"), "must be 1 or -1, got " + std::to_string(a.elbowSign));
+  require(a.elbowSign == 1 || a.elbowSign == -1, child(path, "elbow"),
+          "must be 1 or -1, got " + std::to_string(a.elbowSign));
   validateArm(a.arm, child(path, "arm"));
 }
 
@@ -718,7 +773,8 @@ void validateController(const ControllerSpec& c) {
   requirePositive(r.lambda, "controller.robust.lambda");
   require(r.massUncertainty >= 0.0 && r.massUncertainty < 1.0, "controller.robust.mass_uncertainty",
           "must be in [0, 1), got " + numberText(r.massUncertainty));
-  require(r.tensionUncertainty >= 0.0 && r.tensionUncertainty <= 10.0, "controller.robust.tension_uncertainty",
+  require(r.tensionUncertainty >= 0.0 && r.tensionUncertainty <= 10.0,
+          "controller.robust.tension_uncertainty",
           "must be in [0, 10], got " + numberText(r.tensionUncertainty));
   require(r.disturbanceFloor >= 0.0, "controller.robust.disturbance_floor_m_per_s2",
           "must be >= 0, got " + numberText(r.disturbanceFloor));
@@ -728,22 +784,27 @@ void validatePlanner(const PlannerOptions& p) {
   require(p.weight.x() > 0.0 && p.weight.y() > 0.0, "planner.weight", "both weights must be > 0");
   require(p.seedSamples >= 1 && p.seedSamples <= kMaxSeedSamples, "planner.seed_samples",
           "must be in [1, " + std::to_string(kMaxSeedSamples) + "], got " + std::to_string(p.seedSamples));
-  require(p.tolerance > 0.0 && p.tolerance <= 1e-2, "planner.tolerance", "must be in (0, 1e-2], got " + numberText(p.tolerance));
+  require(p.tolerance > 0.0 && p.tolerance <= 1e-2, "planner.tolerance",
+          "must be in (0, 1e-2], got " + numberText(p.tolerance));
 }
 
 void validateIntegrator(const IntegratorSpec& i, long long nodeCount) {
-  require(i.tEnd > 0.0 && i.tEnd <= kMaxEndTime, "integrator.t_end_s", "must be in (0, 1e5] s, got " + numberText(i.tEnd));
+  require(i.tEnd > 0.0 && i.tEnd <= kMaxEndTime, "integrator.t_end_s",
+          "must be in (0, 1e5] s, got " + numberText(i.tEnd));
   require(i.samplePeriod >= kMinSamplePeriod && i.samplePeriod <= i.tEnd, "integrator.sample_period_s",
           "must be in [1e-5 s, t_end_s = " + numberText(i.tEnd) + " s], got " + numberText(i.samplePeriod));
   require(i.tEnd / i.samplePeriod <= kMaxSamples, "integrator.sample_period_s",
-          "would record " + numberText(std::floor(i.tEnd / i.samplePeriod)) + " samples; at most 1e7 (raise the period)");
-  require(i.framePeriod >= i.samplePeriod, "integrator.frame_period_s",
-          "must be >= sample_period_s = " + numberText(i.samplePeriod) + " s, got " + numberText(i.framePeriod));
+          "would record " + numberText(std::floor(i.tEnd / i.samplePeriod)) +
+              " samples; at most 1e7 (raise the period)");
+  require(
+      i.framePeriod >= i.samplePeriod, "integrator.frame_period_s",
+      "must be >= sample_period_s = " + numberText(i.samplePeriod) + " s, got " + numberText(i.framePeriod));
   require((i.tEnd / i.framePeriod + 1.0) * static_cast<double>(nodeCount) <= kMaxFrameNodePositions,
           "integrator.frame_period_s",
           "frames of " + std::to_string(nodeCount) + " nodes every " + numberText(i.framePeriod) +
               " s would hold more than 2e8 node positions (3.2 GB); raise the period");
-  require(i.relTol >= 1e-12 && i.relTol <= 1e-2, "integrator.rel_tol", "must be in [1e-12, 1e-2], got " + numberText(i.relTol));
+  require(i.relTol >= 1e-12 && i.relTol <= 1e-2, "integrator.rel_tol",
+          "must be in [1e-12, 1e-2], got " + numberText(i.relTol));
   require(i.absTolPosition > 0.0 && i.absTolPosition <= 1e-3, "integrator.abs_tol_m",
           "must be in (0, 1e-3] m, got " + numberText(i.absTolPosition));
   requirePositive(i.maxStep, "integrator.max_step_s");
@@ -759,19 +820,23 @@ void validateGripper(const GripperSpec& g) {
   require(g.duration > 0.0 && g.duration <= kMaxEndTime, "gripper.duration_s",
           "must be in (0, 1e5] s, got " + numberText(g.duration));
   require(g.openRadius > g.fingertipRadius, "gripper.open_radius_m",
-          "must be larger than fingertip_radius_m (" + numberText(g.fingertipRadius) + "), got " + numberText(g.openRadius));
-  for (std::size_t k = 0; k < g.waypoints.size(); ++k) requireFinite(g.waypoints[k], element("gripper.waypoints_m", k));
-  const std::pair<const char*, double> phases[] = {{"gripper.approach_s", g.approachTime}, {"gripper.close_s", g.closeTime},
-                                                   {"gripper.squeeze_s", g.squeezeTime},   {"gripper.lift_s", g.liftTime},
-                                                   {"gripper.carry_s", g.carryTime},       {"gripper.lower_s", g.lowerTime},
-                                                   {"gripper.open_s", g.openTime}};
+          "must be larger than fingertip_radius_m (" + numberText(g.fingertipRadius) + "), got " +
+              numberText(g.openRadius));
+  for (std::size_t k = 0; k < g.waypoints.size(); ++k)
+    requireFinite(g.waypoints[k], element("gripper.waypoints_m", k));
+  const std::pair<const char*, double> phases[] = {
+      {"gripper.approach_s", g.approachTime}, {"gripper.close_s", g.closeTime},
+      {"gripper.squeeze_s", g.squeezeTime},   {"gripper.lift_s", g.liftTime},
+      {"gripper.carry_s", g.carryTime},       {"gripper.lower_s", g.lowerTime},
+      {"gripper.open_s", g.openTime}};
   double total = 0.0;
   for (const auto& [name, time] : phases) {
     requirePositive(time, name);
     total += time;
   }
   require(total <= g.duration, "gripper.duration_s",
-          "the phases approach_s .. open_s take " + numberText(total) + " s, longer than " + numberText(g.duration) + " s");
+          "the phases approach_s .. open_s take " + numberText(total) + " s, longer than " +
+              numberText(g.duration) + " s");
   for (std::size_t k = 0; k < g.walls.size(); ++k) {
     const std::string path = element("gripper.walls_m", k);
     requireFinite(g.walls[k].lower, path);
@@ -827,7 +892,8 @@ std::string readFileLimited(const std::string& path, std::size_t limit, const st
     text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
   }
   if (text.size() > limit)
-    fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) + " MiB)");
+    fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) +
+                     " MiB)");
   if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
   if (text.empty()) fail("file", path + " is empty");
   return text;
@@ -858,7 +924,8 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
 
   // Format and version first: a newer file may have keys this version does not know.
   const auto format = doc.find("format");
-  if (format == doc.end()) fail("format", "missing; a scenario file starts with \"format\": \"rheoshape-scenario\"");
+  if (format == doc.end())
+    fail("format", "missing; a scenario file starts with \"format\": \"rheoshape-scenario\"");
   if (!format->is_string() || format->get<std::string>() != kFormatName)
     fail("format", describe(*format) + " is not a RheoShape scenario (expected \"rheoshape-scenario\")");
   const auto version = doc.find("version");
@@ -868,8 +935,9 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
     fail("version", "this file is format version " + std::to_string(v) + "; this RheoShape reads version " +
                         std::to_string(kScenarioFormatVersion));
 
-  const Section top(doc, "", {"format", "version", "name", "type", "object", "material", "target", "actuators",
-                              "controller", "planner", "integrator", "gripper"});
+  const Section top(doc, "",
+                    {"format", "version", "name", "type", "object", "material", "target", "actuators",
+                     "controller", "planner", "integrator", "gripper"});
   Scenario s;
   top.text("name", s.name);
   if (const Json* type = top.find("type")) {
@@ -896,9 +964,11 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
   }
   if (const Json* target = top.find("target")) readShape(*target, "target", s.target);
   if (const Json* actuators = top.find("actuators")) readActuators(*actuators, "actuators", s.actuators);
-  if (const Json* controller = top.find("controller")) readController(*controller, "controller", s.controller);
+  if (const Json* controller = top.find("controller"))
+    readController(*controller, "controller", s.controller);
   if (const Json* planner = top.find("planner")) readPlanner(*planner, "planner", s.planner);
-  if (const Json* integrator = top.find("integrator")) readIntegrator(*integrator, "integrator", s.integrator);
+  if (const Json* integrator = top.find("integrator"))
+    readIntegrator(*integrator, "integrator", s.integrator);
   if (const Json* gripper = top.find("gripper")) readGripper(*gripper, "gripper", s.gripper);
 
   // Values.
@@ -1036,7 +1106,8 @@ Json scenarioDocument(const Scenario& s, const std::string& meshFile) {
 }  // namespace
 
 std::string scenarioToJson(const Scenario& scenario) {
-  return scenarioDocument(scenario, scenario.mesh.file).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+  return scenarioDocument(scenario, scenario.mesh.file).dump(2, ' ', false, Json::error_handler_t::replace) +
+         "\n";
 }
 
 void saveScenario(const Scenario& scenario, const std::string& path) {
@@ -1052,7 +1123,8 @@ void saveScenario(const Scenario& scenario, const std::string& path) {
     if (!ec && !relative.empty() && *relative.begin() != "..") meshFile = relative.string();
   }
   // Invalid UTF-8 (a name pasted from elsewhere) becomes U+FFFD rather than failing the save.
-  writeFileAtomically(path, scenarioDocument(scenario, meshFile).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
+  writeFileAtomically(
+      path, scenarioDocument(scenario, meshFile).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
 void writeFileAtomically(const std::string& requestedPath, const std::string& text) {
@@ -1065,7 +1137,9 @@ void writeFileAtomically(const std::string& requestedPath, const std::string& te
   }
   std::string temporary = path + ".tmp-XXXXXX";
   const int fd = ::mkstemp(temporary.data());
-  if (fd < 0) throw std::runtime_error("cannot save " + path + ": cannot create a temporary file next to it: " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot save " + path +
+                             ": cannot create a temporary file next to it: " + std::strerror(errno));
 
   bool open = true;
   auto abandon = [&](const std::string& what) {

@@ -32,42 +32,43 @@ struct MeshSpec {
 
 /// The manipulators: one 2-link arm per actuation point, its tip rigidly attached to a boundary node.
 struct ActuatorSpec {
-  int count = 36;                 // number of actuation points = manipulators
-  double firstAngleDeg = 0.0;     // deg, polar angle (about the centroid) of the first point
-  std::vector<int> nodes;         // optional: positions in Mesh::boundary (0 = the node at sigma = 0), overrides count/angle
-  ArmParameters arm;              // every arm's links
-  double baseRadius = 0.12;       // m, bases on this circle about the centroid, radially outside
-  std::vector<Vec2> bases;        // optional: explicit base positions, m, one per actuator
-  int elbowSign = +1;             // elbow branch of every arm (+1 or -1)
+  int count = 36;              // number of actuation points = manipulators
+  double firstAngleDeg = 0.0;  // deg, polar angle (about the centroid) of the first point
+  std::vector<int>
+      nodes;  // optional: positions in Mesh::boundary (0 = the node at sigma = 0), overrides count/angle
+  ArmParameters arm;         // every arm's links
+  double baseRadius = 0.12;  // m, bases on this circle about the centroid, radially outside
+  std::vector<Vec2> bases;   // optional: explicit base positions, m, one per actuator
+  int elbowSign = +1;        // elbow branch of every arm (+1 or -1)
 };
 
 /// The robust outer loop of the appendix (eq. 21-36). Per contact, independent of the others.
 struct RobustSpec {
   bool enabled = false;
-  double qPosition = 500.0;       // 1/s^2, Q_s weight on the position error (same scale as Kp)
-  double qVelocity = 1.0;         // dimensionless, Q_s weight on the velocity error
-  double lambda = 1e-4;           // m/s^3 (units of rho^2 B^T P e), smoothing of eq. 33, > 0
-  double massUncertainty = 0.3;   // relative bound on the node mass error, < 1
+  double qPosition = 500.0;         // 1/s^2, Q_s weight on the position error (same scale as Kp)
+  double qVelocity = 1.0;           // dimensionless, Q_s weight on the velocity error
+  double lambda = 1e-4;             // m/s^3 (units of rho^2 B^T P e), smoothing of eq. 33, > 0
+  double massUncertainty = 0.3;     // relative bound on the node mass error, < 1
   double tensionUncertainty = 1.0;  // relative bound on each element's tension error
-  double disturbanceFloor = 1.0;  // m/s^2, part of the disturbance bound delta3 that never decays: the
-                                  // plant's internal state drifts away from the controller's estimate,
-                                  // so a bound made only of model terms vanishes as they relax
+  double disturbanceFloor = 1.0;    // m/s^2, part of the disturbance bound delta3 that never decays: the
+                                    // plant's internal state drifts away from the controller's estimate,
+                                    // so a bound made only of model terms vanishes as they relax
 };
 
 struct ControllerSpec {
-  double kp = 500.0;              // 1/s^2, position gain, Kp = kp I
-  double kd = 50.0;               // 1/s, velocity gain, Kd = kd I
+  double kp = 500.0;  // 1/s^2, position gain, Kp = kp I
+  double kd = 50.0;   // 1/s, velocity gain, Kd = kd I
   RobustSpec robust;
 };
 
 struct IntegratorSpec {
-  double tEnd = 60.0;             // s, end of the run
-  double samplePeriod = 0.01;     // s, recording period of the time series
-  double framePeriod = 0.05;      // s, recording period of whole-mesh frames (replay)
-  double relTol = 1e-5;           // relative tolerance of the adaptive BDF integrator (bench: the loosest
-                                  // decade whose final shape stays within 1e-6 m of a tight reference)
-  double absTolPosition = 1e-8;   // m, absolute tolerance on positions (velocities: this per second)
-  double maxStep = 0.5;           // s, largest step the integrator may take
+  double tEnd = 60.0;            // s, end of the run
+  double samplePeriod = 0.01;    // s, recording period of the time series
+  double framePeriod = 0.05;     // s, recording period of whole-mesh frames (replay)
+  double relTol = 1e-5;          // relative tolerance of the adaptive BDF integrator (bench: the loosest
+                                 // decade whose final shape stays within 1e-6 m of a tight reference)
+  double absTolPosition = 1e-8;  // m, absolute tolerance on positions (velocities: this per second)
+  double maxStep = 0.5;          // s, largest step the integrator may take
 };
 
 /// One tray wall: an axis-aligned rectangle, m (a static Box2D polygon).
@@ -79,8 +80,10 @@ struct TrayWall {
 
 /// The paper's tray: four 10 mm walls, inner half-width 75 mm, around the default place pose (0.3, 0) m.
 inline std::vector<TrayWall> defaultTrayWalls() {
-  return {{Vec2(0.215, -0.085), Vec2(0.225, 0.085)}, {Vec2(0.375, -0.085), Vec2(0.385, 0.085)},
-          {Vec2(0.225, -0.085), Vec2(0.375, -0.075)}, {Vec2(0.225, 0.075), Vec2(0.375, 0.085)}};
+  return {{Vec2(0.215, -0.085), Vec2(0.225, 0.085)},
+          {Vec2(0.375, -0.085), Vec2(0.385, 0.085)},
+          {Vec2(0.225, -0.085), Vec2(0.375, -0.075)},
+          {Vec2(0.225, 0.075), Vec2(0.375, 0.085)}};
 }
 
 /// How a fingertip holds the dough. Friction: it only pushes, and mu N at each pad carries the weight
@@ -95,24 +98,24 @@ enum class PadType { Friction, Attached };
 /// tray walls), lower (the weight goes back to the table), open (grip released, fingers open); then rest.
 struct GripperSpec {
   PadType pad = PadType::Friction;
-  double frictionCoefficient = 1.6;  // mu between fingertip and dough
-  double gripForce = 1.78;           // N per finger, f_n = M g / (3 mu)
-  double gravity = 9.81;             // m/s^2, normal to the plane
-  double fingertipRadius = 0.008;    // m
-  bool shapeControl = false;         // servo the contacts to the original shape during transport
-  Vec2 pickPosition = Vec2(0.0, 0.0);     // m
-  Vec2 placePosition = Vec2(0.3, 0.0);    // m
-  double duration = 10.0;            // s
-  double openRadius = 0.06;          // m, fingertip centre to hand centre when open
-  std::vector<Vec2> waypoints;       // m, hand path between pick and place (straight line when empty)
+  double frictionCoefficient = 1.6;     // mu between fingertip and dough
+  double gripForce = 1.78;              // N per finger, f_n = M g / (3 mu)
+  double gravity = 9.81;                // m/s^2, normal to the plane
+  double fingertipRadius = 0.008;       // m
+  bool shapeControl = false;            // servo the contacts to the original shape during transport
+  Vec2 pickPosition = Vec2(0.0, 0.0);   // m
+  Vec2 placePosition = Vec2(0.3, 0.0);  // m
+  double duration = 10.0;               // s
+  double openRadius = 0.06;             // m, fingertip centre to hand centre when open
+  std::vector<Vec2> waypoints;          // m, hand path between pick and place (straight line when empty)
   double approachTime = 0.5, closeTime = 1.0, squeezeTime = 1.0, liftTime = 1.0;  // s
-  double carryTime = 4.0, lowerTime = 1.0, openTime = 1.0;                          // s
+  double carryTime = 4.0, lowerTime = 1.0, openTime = 1.0;                        // s
   std::vector<TrayWall> walls = defaultTrayWalls();
   double penetrationTolerance = 1e-4;  // m, largest overlap allowed between finger and dough or wall
-  double shapeKp = 2000.0;           // N/m, shape servo gain on the contact point error (shape control on)
-  double shapeKd = 200.0;            // N s/m, shape servo damping
-  double stickStiffness = 2000.0;    // N/m, tangential stiffness of a sticking fingertip
-  double macroStep = 1e-3;           // s, co-simulation step between contact geometry and the dough
+  double shapeKp = 2000.0;             // N/m, shape servo gain on the contact point error (shape control on)
+  double shapeKd = 200.0;              // N s/m, shape servo damping
+  double stickStiffness = 2000.0;      // N/m, tangential stiffness of a sticking fingertip
+  double macroStep = 1e-3;             // s, co-simulation step between contact geometry and the dough
 };
 
 struct Scenario {
@@ -120,8 +123,8 @@ struct Scenario {
   ScenarioType type = ScenarioType::Shaping;
   ShapeSpec initialShape = paperCircle();
   MeshSpec mesh;
-  Material plant;                 // the TRUE parameters, integrated by the plant
-  Material model;                 // what the controller believes (Task 2: differs from plant)
+  Material plant;  // the TRUE parameters, integrated by the plant
+  Material model;  // what the controller believes (Task 2: differs from plant)
   ShapeSpec target = paperEllipse();
   ActuatorSpec actuators;
   ControllerSpec controller;

@@ -169,7 +169,8 @@ std::vector<double> panelEdges(const ClosedCurve& curve, int minPanels) {
   for (int i = 0; i < intervals; ++i) {
     const double lo = knots[static_cast<std::size_t>(i)];
     const double hi = knots[static_cast<std::size_t>(i) + 1];
-    for (int j = 0; j < perInterval; ++j) edges.push_back(lo + (hi - lo) * static_cast<double>(j) / perInterval);
+    for (int j = 0; j < perInterval; ++j)
+      edges.push_back(lo + (hi - lo) * static_cast<double>(j) / perInterval);
   }
   edges.push_back(1.0);
   return edges;
@@ -184,12 +185,12 @@ ArcTable buildArcTable(const ClosedCurve& curve) {
   auto f = [&curve](double s) { return speed(curve, s); };
   // A first pass gives the length scale the tolerance of the second is relative to.
   double roughTotal = 0.0;
-  for (std::size_t j = 0; j < panels; ++j) roughTotal += kronrod15(f, table.edges[j], table.edges[j + 1]).kronrod;
+  for (std::size_t j = 0; j < panels; ++j)
+    roughTotal += kronrod15(f, table.edges[j], table.edges[j + 1]).kronrod;
   const double tol = 1e-15 * roughTotal / static_cast<double>(panels) + 1e-300;
   table.cumulative.assign(panels + 1, 0.0);
   for (std::size_t j = 0; j < panels; ++j)
-    table.cumulative[j + 1] =
-        table.cumulative[j] + integrate(f, table.edges[j], table.edges[j + 1], tol);
+    table.cumulative[j + 1] = table.cumulative[j] + integrate(f, table.edges[j], table.edges[j + 1], tol);
   return table;
 }
 
@@ -313,7 +314,9 @@ public:
   }
 
 private:
-  double r(double sigma) const { return radius_ * (1.0 + amplitude_ * unitCircle(wrapUnit(lobes_ * sigma)).x()); }
+  double r(double sigma) const {
+    return radius_ * (1.0 + amplitude_ * unitCircle(wrapUnit(lobes_ * sigma)).x());
+  }
   double radius_;  // m
   int lobes_;
   double amplitude_;  // dimensionless
@@ -391,8 +394,10 @@ private:
   class Buffer {
   public:
     explicit Buffer(int size) {
-      if (size > static_cast<int>(small_.size())) large_.resize(static_cast<std::size_t>(size));
-      else small_.fill(Vec2::Zero());
+      if (size > static_cast<int>(small_.size()))
+        large_.resize(static_cast<std::size_t>(size));
+      else
+        small_.fill(Vec2::Zero());
     }
     Vec2* data() { return large_.empty() ? small_.data() : large_.data(); }
 
@@ -490,8 +495,8 @@ void validateArea(const ShapeSpec& spec, const ClosedCurve& curve) {
   if (!std::isfinite(area) || !(std::abs(area) > 1e-12 * extent * extent))
     reject("points", "enclose zero area (signed area " + formatNumber(area) + " m^2)");
   if (area < 0.0)
-    reject("points", "are clockwise (signed area " + formatNumber(area) +
-                         " m^2); list them counter-clockwise");
+    reject("points",
+           "are clockwise (signed area " + formatNumber(area) + " m^2); list them counter-clockwise");
 }
 
 Vec2 segmentClosestPoint(const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -507,8 +512,8 @@ double orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
 }
 int sign(double v) { return (v > 0.0) - (v < 0.0); }
 bool withinBox(const Vec2& a, const Vec2& b, const Vec2& p) {
-  return p.x() >= std::min(a.x(), b.x()) && p.x() <= std::max(a.x(), b.x()) && p.y() >= std::min(a.y(), b.y()) &&
-         p.y() <= std::max(a.y(), b.y());
+  return p.x() >= std::min(a.x(), b.x()) && p.x() <= std::max(a.x(), b.x()) &&
+         p.y() >= std::min(a.y(), b.y()) && p.y() <= std::max(a.y(), b.y());
 }
 /// True when the closed segments ab and cd share a point (touching counts).
 bool segmentsIntersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -535,9 +540,9 @@ std::string toString(ShapeKind kind) {
 }
 
 bool shapeKindFromString(const std::string& name, ShapeKind* kind) {
-  static constexpr std::array<ShapeKind, 6> kinds = {ShapeKind::Circle, ShapeKind::Ellipse,
+  static constexpr std::array<ShapeKind, 6> kinds = {ShapeKind::Circle,       ShapeKind::Ellipse,
                                                      ShapeKind::Superellipse, ShapeKind::Star,
-                                                     ShapeKind::Polygon, ShapeKind::BSpline};
+                                                     ShapeKind::Polygon,      ShapeKind::BSpline};
   for (ShapeKind k : kinds) {
     if (toString(k) == name) {
       if (kind) *kind = k;
@@ -586,7 +591,8 @@ double ClosedCurve::area() const {
   };
   const double tol = 1e-16 * size * size / static_cast<double>(edges.size()) + 1e-300;
   double area = 0.0;
-  for (std::size_t j = 0; j + 1 < edges.size(); ++j) area += integrate(integrand, edges[j], edges[j + 1], tol);
+  for (std::size_t j = 0; j + 1 < edges.size(); ++j)
+    area += integrate(integrand, edges[j], edges[j + 1], tol);
   return area;
 }
 
@@ -615,7 +621,8 @@ std::vector<double> ClosedCurve::arcLengthParameters(int n) const {
     std::vector<double> sigma(static_cast<std::size_t>(n), 0.0);
     for (int k = 1; k < n; ++k) {
       const double target = total * k / n;
-      std::size_t j = static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), target) - cum.begin());
+      std::size_t j =
+          static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), target) - cum.begin());
       j = std::clamp<std::size_t>(j, 1, panels) - 1;  // cum[j] <= target < cum[j + 1]
       const double remaining = target - cum[j];
       if (remaining <= snap) {
@@ -691,9 +698,7 @@ Vec2 ClosedCurve::centroid() const {
 std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
   std::unique_ptr<ClosedCurve> curve;
   switch (spec.kind) {
-    case ShapeKind::Circle:
-      requirePositive("radius", spec.radius);
-      break;
+    case ShapeKind::Circle: requirePositive("radius", spec.radius); break;
     case ShapeKind::Ellipse:
       requirePositive("a", spec.a);
       requirePositive("b", spec.b);
@@ -710,9 +715,7 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
       if (!(spec.amplitude >= 0.0 && spec.amplitude < 1.0))
         reject("amplitude", "must be in [0, 1), got " + formatNumber(spec.amplitude));
       break;
-    case ShapeKind::Polygon:
-      validatePoints(spec, true);
-      break;
+    case ShapeKind::Polygon: validatePoints(spec, true); break;
     case ShapeKind::BSpline: {
       if (spec.degree < 1) reject("degree", "must be >= 1, got " + std::to_string(spec.degree));
       validatePoints(spec, spec.degree == 1);
@@ -722,8 +725,7 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
                              std::to_string(spec.degree));
       break;
     }
-    default:
-      reject("kind", "unknown shape kind " + std::to_string(static_cast<int>(spec.kind)));
+    default: reject("kind", "unknown shape kind " + std::to_string(static_cast<int>(spec.kind)));
   }
   if (!std::isfinite(spec.center.x()) || !std::isfinite(spec.center.y()))
     reject("center", "must be finite, got " + formatPoint(spec.center));
@@ -737,7 +739,9 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
     case ShapeKind::Superellipse:
       curve = std::make_unique<SuperellipseCurve>(spec.a, spec.b, spec.exponent, pose);
       break;
-    case ShapeKind::Star: curve = std::make_unique<StarCurve>(spec.radius, spec.lobes, spec.amplitude, pose); break;
+    case ShapeKind::Star:
+      curve = std::make_unique<StarCurve>(spec.radius, spec.lobes, spec.amplitude, pose);
+      break;
     case ShapeKind::Polygon: curve = std::make_unique<BSplineCurve>(spec.points, 1, pose); break;
     case ShapeKind::BSpline: curve = std::make_unique<BSplineCurve>(spec.points, spec.degree, pose); break;
   }

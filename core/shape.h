@@ -14,20 +14,20 @@ using Vec2 = Eigen::Vector2d;
 /// What kind of closed curve a ShapeSpec describes.
 enum class ShapeKind { Circle, Ellipse, Superellipse, Star, Polygon, BSpline };
 
-std::string toString(ShapeKind kind);            // "circle", "ellipse", ... (the scenario file's names)
+std::string toString(ShapeKind kind);  // "circle", "ellipse", ... (the scenario file's names)
 bool shapeKindFromString(const std::string& name, ShapeKind* kind);
 
 /// A plain description of a shape, as stored in a scenario. Defaults: the paper's circle (d = 0.08 m).
 struct ShapeSpec {
   ShapeKind kind = ShapeKind::Circle;
-  double radius = 0.04;        // m, circle; star: mean radius
-  double a = 0.05;             // m, semi-axis along x (ellipse, superellipse)
-  double b = 0.032;            // m, semi-axis along y (ellipse, superellipse)
-  double exponent = 4.0;       // superellipse |x/a|^n + |y/b|^n = 1, n > 0
-  int lobes = 5;               // star: r(t) = radius * (1 + amplitude * cos(lobes * t))
-  double amplitude = 0.2;      // star, dimensionless, in [0, 1)
-  std::vector<Vec2> points;    // m, polygon vertices or B-spline control points, counter-clockwise
-  int degree = 3;              // B-spline degree (1 = the polygon through its control points)
+  double radius = 0.04;      // m, circle; star: mean radius
+  double a = 0.05;           // m, semi-axis along x (ellipse, superellipse)
+  double b = 0.032;          // m, semi-axis along y (ellipse, superellipse)
+  double exponent = 4.0;     // superellipse |x/a|^n + |y/b|^n = 1, n > 0
+  int lobes = 5;             // star: r(t) = radius * (1 + amplitude * cos(lobes * t))
+  double amplitude = 0.2;    // star, dimensionless, in [0, 1)
+  std::vector<Vec2> points;  // m, polygon vertices or B-spline control points, counter-clockwise
+  int degree = 3;            // B-spline degree (1 = the polygon through its control points)
   // Pose applied after the definition: scale about the origin, rotate, then translate.
   Vec2 center = Vec2::Zero();  // m
   double rotation = 0.0;       // rad, counter-clockwise

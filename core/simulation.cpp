@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -138,12 +138,12 @@ private:
   // Samples come from the last step's polynomial for only the components a sample reads (all
   // positions, and what the contact forces need): cheaper than the whole state at every sample.
   StiffIntegrator::LocalPolynomial polynomial;
-  bool polynomialCurrent = false;          // polynomial belongs to the integrator's last step
-  std::vector<int> heldVelocityColumn;     // per contact: polynomial column of its node's x velocity
-  Eigen::VectorXd sampleState;             // full size; valid in the polynomial's components
-  Eigen::VectorXd componentValues;         // the polynomial's components at the sample
-  std::vector<Vec2> heldAcceleration;      // m/s^2, per contact, at the sample
-  std::vector<Vec2> boundary;              // m, scratch
+  bool polynomialCurrent = false;       // polynomial belongs to the integrator's last step
+  std::vector<int> heldVelocityColumn;  // per contact: polynomial column of its node's x velocity
+  Eigen::VectorXd sampleState;          // full size; valid in the polynomial's components
+  Eigen::VectorXd componentValues;      // the polynomial's components at the sample
+  std::vector<Vec2> heldAcceleration;   // m/s^2, per contact, at the sample
+  std::vector<Vec2> boundary;           // m, scratch
 
   bool recordAt(double t, bool frameToo);
   void record(double t, const Eigen::VectorXd& y, bool frameToo);
@@ -165,7 +165,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   if (desired->selfIntersects()) throw ScenarioError("target", "the desired curve crosses itself");
   if (!(desired->area() > 0.0)) throw ScenarioError("target", "the desired curve encloses no area");
 
-  mesh_ = scenario_.mesh.file.empty() ? generateMesh(*initial, scenario_.mesh) : loadMeshFile(scenario_.mesh.file);
+  mesh_ = scenario_.mesh.file.empty() ? generateMesh(*initial, scenario_.mesh)
+                                      : loadMeshFile(scenario_.mesh.file);
   const int nb = static_cast<int>(mesh_.boundary.size());
   desiredPolygon_ = desired->sample(kDesiredPolygonPoints);
   desiredArea_ = desired->area();
@@ -193,14 +194,15 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
       if (gap < bestGap - 1e-12) bestGap = gap, first = b;
     }
     for (int k = 0; k < act.count; ++k)
-      positions.push_back((first + static_cast<int>(std::lround(static_cast<double>(k) * nb / act.count))) % nb);
+      positions.push_back((first + static_cast<int>(std::lround(static_cast<double>(k) * nb / act.count))) %
+                          nb);
   }
   std::vector<bool> used(nb, false);
   for (size_t k = 0; k < positions.size(); ++k) {
     const std::string field = "actuators.nodes[" + std::to_string(k) + "]";
     if (positions[k] < 0 || positions[k] >= nb)
-      throw ScenarioError(field, "boundary position " + std::to_string(positions[k]) + " out of range (boundary has " +
-                                     std::to_string(nb) + " nodes)");
+      throw ScenarioError(field, "boundary position " + std::to_string(positions[k]) +
+                                     " out of range (boundary has " + std::to_string(nb) + " nodes)");
     if (used[positions[k]]) throw ScenarioError(field, "two actuators on the same boundary node");
     used[positions[k]] = true;
   }
@@ -232,18 +234,21 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
     }
     const auto qInitial = arm->inverseKinematics(contact.initial);
     if (!qInitial)
-      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its attachment point: " +
-                                           fmt((contact.initial - contact.base).norm()) + " m from its base, reach " +
-                                           fmt(arm->reach()) + " m");
+      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) +
+                                           " cannot reach its attachment point: " +
+                                           fmt((contact.initial - contact.base).norm()) +
+                                           " m from its base, reach " + fmt(arm->reach()) + " m");
     if (arm->manipulability(*qInitial) < 1e-3)
-      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " is singular at its attachment point");
+      throw ScenarioError("actuators",
+                          armName(static_cast<int>(c), contact) + " is singular at its attachment point");
     const auto qTarget = arm->inverseKinematics(contact.target);
     contact.reachable = qTarget && arm->manipulability(*qTarget) >= 1e-3;
     if (!contact.reachable && mode == SetupMode::Run)
       throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
-                                           fmt(contact.target.x()) + ", " + fmt(contact.target.y()) + ") m: " +
-                                           fmt((contact.target - contact.base).norm()) + " m from its base, reach " +
-                                           fmt(arm->reach()) + " m" + (qTarget ? " (singular there)" : ""));
+                                           fmt(contact.target.x()) + ", " + fmt(contact.target.y()) +
+                                           ") m: " + fmt((contact.target - contact.base).norm()) +
+                                           " m from its base, reach " + fmt(arm->reach()) + " m" +
+                                           (qTarget ? " (singular there)" : ""));
     model.arms.push_back(*arm);
     HeldNode h;
     h.node = contact.node;
@@ -272,7 +277,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   // The reduced Newton solve (2N unknowns) unless RHEOSHAPE_FULL_NEWTON is set (KLU on all 4N + NE).
   if (std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) options.secondOrderSize = 2 * mesh_.nodeCount();
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
-  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount()).setConstant(is.absTolPosition / 1.0);
+  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount())
+      .setConstant(is.absTolPosition / 1.0);
   const CoupledDynamics* dyn = dynamics.get();
   integrator = std::make_unique<StiffIntegrator>(
       dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
@@ -292,7 +298,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   sampleState = dynamics->restState();
   Eigen::VectorXd ydot(dynamics->size());
   dynamics->rhs(sampleState.data(), ydot.data());
-  for (const Contact& c : contacts_) heldAcceleration.push_back(ydot.segment<2>(dynamics->velocityOffset() + 2 * c.node));
+  for (const Contact& c : contacts_)
+    heldAcceleration.push_back(ydot.segment<2>(dynamics->velocityOffset() + 2 * c.node));
   record(0.0, sampleState, true);
 }
 
@@ -307,7 +314,8 @@ bool ShapingEngine::recordAt(double t, bool frameToo) {
       sampleState[polynomial.components[j]] = componentValues[static_cast<Eigen::Index>(j)];
   }
   for (size_t c = 0; c < contacts_.size(); ++c)
-    heldAcceleration[c] = Vec2(polynomial.rate(heldVelocityColumn[c], t), polynomial.rate(heldVelocityColumn[c] + 1, t));
+    heldAcceleration[c] =
+        Vec2(polynomial.rate(heldVelocityColumn[c], t), polynomial.rate(heldVelocityColumn[c] + 1, t));
   record(t, sampleState, frameToo);
   return true;
 }
@@ -372,8 +380,8 @@ bool ShapingEngine::checkState() {
     const double moved = (y.segment<2>(2 * n) - mesh_.nodes[n]).norm();
     if (moved > 10.0 * objectSize) {
       status_ = RunStatus::Diverged;
-      message_ = "the object exploded at t = " + fmt(integrator->time(), 6) + " s: node " + std::to_string(n) +
-                 " moved " + fmt(moved) + " m";
+      message_ = "the object exploded at t = " + fmt(integrator->time(), 6) + " s: node " +
+                 std::to_string(n) + " moved " + fmt(moved) + " m";
       return false;
     }
   }
@@ -381,7 +389,8 @@ bool ShapingEngine::checkState() {
 }
 
 RunStatus ShapingEngine::advanceTo(double tRequested) {
-  if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished) return status_;
+  if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished)
+    return status_;
   const IntegratorSpec& is = scenario_.integrator;
   const double tEnd = std::min(tRequested, is.tEnd);
   status_ = RunStatus::Running;
@@ -419,8 +428,10 @@ RunStatus ShapingEngine::advanceTo(double tRequested) {
       return status_;
     }
   }
-  if (t_ >= is.tEnd - 1e-9 * is.samplePeriod) status_ = RunStatus::Finished;
-  else status_ = RunStatus::Ready;
+  if (t_ >= is.tEnd - 1e-9 * is.samplePeriod)
+    status_ = RunStatus::Finished;
+  else
+    status_ = RunStatus::Ready;
   return status_;
 }
 
@@ -430,7 +441,7 @@ std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mo
 
 Simulation::Simulation(const Scenario& scenario, SetupMode mode)
     : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode)
-                                                           : makeShapingEngine(scenario, mode)) {}
+                                                          : makeShapingEngine(scenario, mode)) {}
 Simulation::Simulation(std::unique_ptr<Engine> engine) : engine_(std::move(engine)) {}
 Simulation::~Simulation() = default;
 const Scenario& Simulation::scenario() const { return engine_->scenario(); }

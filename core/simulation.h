@@ -21,20 +21,20 @@ std::string toString(RunStatus status);  // "ready", "running", "ok", "diverged"
 
 /// A contact: one actuation point, a boundary node held by one arm.
 struct Contact {
-  int node = 0;               // index into Mesh::nodes
-  double angleDeg = 0.0;      // deg, initial polar angle about the object's centroid
-  Vec2 initial;               // m, initial position
-  Vec2 target;                // m, planned position on the desired curve
-  double sigma = 0.0;         // planned curve parameter on the desired curve
-  Vec2 base;                  // m, arm base
-  bool reachable = true;      // the target is inside the arm's workspace
+  int node = 0;           // index into Mesh::nodes
+  double angleDeg = 0.0;  // deg, initial polar angle about the object's centroid
+  Vec2 initial;           // m, initial position
+  Vec2 target;            // m, planned position on the desired curve
+  double sigma = 0.0;     // planned curve parameter on the desired curve
+  Vec2 base;              // m, arm base
+  bool reachable = true;  // the target is inside the arm's workspace
 };
 
 /// The pick-and-place work cell for drawing: tray walls, path, finger size (empty for shaping).
 struct WorkCellGeometry {
-  std::vector<std::array<Vec2, 4>> walls;  // m, corners of each tray wall, counter-clockwise
-  std::vector<Vec2> path;                  // m, the gripper centre's path
-  double fingertipRadius = 0.0;            // m
+  std::vector<std::array<Vec2, 4>> walls;          // m, corners of each tray wall, counter-clockwise
+  std::vector<Vec2> path;                          // m, the gripper centre's path
+  double fingertipRadius = 0.0;                    // m
   Vec2 pick = Vec2::Zero(), place = Vec2::Zero();  // m
 };
 
@@ -44,14 +44,14 @@ enum class SetupMode { Run, Preview };
 
 /// The current state in a form for drawing and checking.
 struct Snapshot {
-  double t = 0.0;                         // s
-  std::vector<Vec2> nodes;                // m
-  std::vector<Vec2> velocities;           // m/s
-  std::vector<double> tension;            // N per element
-  std::vector<Vec2> contactForce;         // N, exerted on the object by each contact
-  std::vector<Eigen::Vector2d> armAngles; // rad per arm
-  std::vector<Eigen::Vector2d> armTorques;// N m per arm
-  std::vector<FingerSample> fingers;      // pick and place only
+  double t = 0.0;                           // s
+  std::vector<Vec2> nodes;                  // m
+  std::vector<Vec2> velocities;             // m/s
+  std::vector<double> tension;              // N per element
+  std::vector<Vec2> contactForce;           // N, exerted on the object by each contact
+  std::vector<Eigen::Vector2d> armAngles;   // rad per arm
+  std::vector<Eigen::Vector2d> armTorques;  // N m per arm
+  std::vector<FingerSample> fingers;        // pick and place only
 };
 
 /// What a run is, behind Simulation: shaping by arms (core/simulation.cpp) or pick and place by a
@@ -81,8 +81,6 @@ public:
 std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode);
 /// Defined in core/pick_and_place.cpp.
 std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode);
-
-
 
 class Simulation {
 public:

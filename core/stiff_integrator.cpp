@@ -57,7 +57,8 @@ struct StiffIntegrator::Impl {
     return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
 
-  static int jac(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix Jac, void* user, N_Vector, N_Vector, N_Vector) {
+  static int jac(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix Jac, void* user, N_Vector, N_Vector,
+                 N_Vector) {
     auto* self = static_cast<Impl*>(user);
     const int flag = self->jacobian(t, N_VGetArrayPointer(y), self->J);
     if (flag != 0) return flag;
@@ -90,13 +91,15 @@ struct StiffIntegrator::Impl {
   }
 };
 
-StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options)
+StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian,
+                                 const Options& options)
     : impl_(std::make_unique<Impl>()), y_(y0), t_(t0) {
   Impl& im = *impl_;
   im.rhs = std::move(rhs);
   im.jacobian = std::move(jacobian);
   const auto n = static_cast<sunindextype>(y0.size());
-  if (options.absTol.size() != y0.size()) throw std::invalid_argument("absolute tolerance: one per component needed");
+  if (options.absTol.size() != y0.size())
+    throw std::invalid_argument("absolute tolerance: one per component needed");
   if (SUNContext_Create(nullptr, &im.ctx) != 0) throw std::runtime_error("CVODE: cannot create a context");
   im.y = N_VNew_Serial(n, im.ctx);
   im.absTol = N_VNew_Serial(n, im.ctx);
@@ -125,23 +128,27 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   im.mem = CVodeCreate(CV_BDF, im.ctx);
   if (!im.y || !im.absTol || !im.A || !im.LS || !im.mem) throw std::runtime_error("CVODE: out of memory");
   CVodeSetErrHandlerFn(im.mem, &Impl::onError, &im);
-  if (CVodeInit(im.mem, &Impl::f, t0, im.y) != CV_SUCCESS || CVodeSVtolerances(im.mem, options.relTol, im.absTol) != CV_SUCCESS ||
-      CVodeSetUserData(im.mem, &im) != CV_SUCCESS || CVodeSetLinearSolver(im.mem, im.LS, im.A) != CV_SUCCESS ||
-      CVodeSetJacFn(im.mem, &Impl::jac) != CV_SUCCESS || CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
-      CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS || CVodeSetMaxOrd(im.mem, options.maxOrder) != CV_SUCCESS ||
+  if (CVodeInit(im.mem, &Impl::f, t0, im.y) != CV_SUCCESS ||
+      CVodeSVtolerances(im.mem, options.relTol, im.absTol) != CV_SUCCESS ||
+      CVodeSetUserData(im.mem, &im) != CV_SUCCESS ||
+      CVodeSetLinearSolver(im.mem, im.LS, im.A) != CV_SUCCESS ||
+      CVodeSetJacFn(im.mem, &Impl::jac) != CV_SUCCESS ||
+      CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
+      CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS ||
+      CVodeSetMaxOrd(im.mem, options.maxOrder) != CV_SUCCESS ||
       (options.setupEveryStep && CVodeSetLSetupFrequency(im.mem, 1) != CV_SUCCESS))
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }
 
 StiffIntegrator::~StiffIntegrator() = default;
 
-bool StiffIntegrator::accept(int flag, double tret) {
+bool StiffIntegrator::accept(int cvodeFlag, double tReached) {
   const double* y = N_VGetArrayPointer(impl_->y);
   std::copy(y, y + y_.size(), y_.data());
-  t_ = tret;
-  if (flag >= 0) return true;
+  t_ = tReached;
+  if (cvodeFlag >= 0) return true;
   if (impl_->lastMessage.empty()) {
-    char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODE
+    char* name = CVodeGetReturnFlagName(cvodeFlag);  // malloc'ed by CVODE
     error_ = name ? name : "CVODE failed";
     std::free(name);
   } else {
@@ -192,7 +199,8 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   for (int k = 0; k <= order && ok; ++k) {
     if (k > 0) factorial *= k;
     ok = CVodeGetDky(impl_->mem, tn, k, out) == CV_SUCCESS;
-    for (size_t j = 0; j < p.components.size(); ++j) p.c(static_cast<Eigen::Index>(j), k) = dky[p.components[j]] / factorial;
+    for (size_t j = 0; j < p.components.size(); ++j)
+      p.c(static_cast<Eigen::Index>(j), k) = dky[p.components[j]] / factorial;
   }
   N_VDestroy(out);
   return ok;
@@ -235,9 +243,9 @@ std::string StiffIntegrator::statistics() const {
   CVodeGetLastOrder(impl_->mem, &order);
   CVodeGetLastStep(impl_->mem, &h);
   return "steps " + std::to_string(steps) + ", error-test failures " + std::to_string(errFails) +
-         ", convergence failures " + std::to_string(convFails) + ", Newton iterations " + std::to_string(newton) +
-         ", setups " + std::to_string(setups) + ", last order " + std::to_string(order) + ", last step " +
-         std::to_string(h) + " s";
+         ", convergence failures " + std::to_string(convFails) + ", Newton iterations " +
+         std::to_string(newton) + ", setups " + std::to_string(setups) + ", last order " +
+         std::to_string(order) + ", last step " + std::to_string(h) + " s";
 }
 
 long StiffIntegrator::jacobianEvaluations() const {

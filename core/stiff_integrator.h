@@ -24,10 +24,10 @@ public:
 
   struct Options {
     double relTol = 1e-6;
-    Vector absTol;          // one per component
-    double maxStep = 0.5;   // s
-    long maxSteps = 200000; // per advance call
-    int maxOrder = 5;       // BDF order limit (1..5)
+    Vector absTol;                // one per component
+    double maxStep = 0.5;         // s
+    long maxSteps = 200000;       // per advance call
+    int maxOrder = 5;             // BDF order limit (1..5)
     bool setupEveryStep = false;  // fresh Jacobian and factorisation every step
     /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending
     /// on internal states only through itself; the Newton systems are then reduced to n unknowns
@@ -44,9 +44,9 @@ public:
   /// the step's end t_n: y_i(t) = sum_k c(j, k) (t - t_n)^k for i = components[j]. Evaluating a few
   /// hundred components at many sample times is far cheaper than interpolating the whole state.
   struct LocalPolynomial {
-    double tn = 0.0;                 // s
-    std::vector<int> components;     // indices into y
-    Eigen::MatrixXd c;               // components.size() x (order + 1): one column per power
+    double tn = 0.0;              // s
+    std::vector<int> components;  // indices into y
+    Eigen::MatrixXd c;            // components.size() x (order + 1): one column per power
     /// All components at t (Horner over whole columns).
     void values(double t, Eigen::VectorXd& out) const;
     double rate(int j, double t) const;

@@ -34,16 +34,21 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
     button->setObjectName(QStringLiteral("actuators%1").arg(n));
     button->setToolTip(tr("%1 equidistant actuators (the paper's case %2)")
                            .arg(n)
-                           .arg(n == 12 ? QStringLiteral("I") : n == 18 ? QStringLiteral("II") : n == 24 ? QStringLiteral("III") : QStringLiteral("IV")));
+                           .arg(n == 12   ? QStringLiteral("I")
+                                : n == 18 ? QStringLiteral("II")
+                                : n == 24 ? QStringLiteral("III")
+                                          : QStringLiteral("IV")));
     button->setMaximumWidth(48);
-    connect(button, &QPushButton::clicked, this,
-            [this, n] { emit scenarioEdited(withActuatorCount(scenario_, n), tr("Set %1 actuators").arg(n), -1); });
+    connect(button, &QPushButton::clicked, this, [this, n] {
+      emit scenarioEdited(withActuatorCount(scenario_, n), tr("Set %1 actuators").arg(n), -1);
+    });
     quick->addWidget(button);
   }
   quick->addStretch(1);
 
-  firstAngle_ = makeQuantityBox(this, QStringLiteral("firstAngle"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
-                                tr("Polar angle of the first actuation point about the object's centroid"));
+  firstAngle_ =
+      makeQuantityBox(this, QStringLiteral("firstAngle"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
+                      tr("Polar angle of the first actuation point about the object's centroid"));
   connect(firstAngle_, &QDoubleSpinBox::valueChanged, this, [this](double deg) {
     Scenario next = withEquidistantActuators(scenario_);
     next.actuators.firstAngleDeg = deg;
@@ -58,8 +63,9 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
   placement_ = new QLabel(this);
   placement_->setWordWrap(true);
 
-  baseRadius_ = makeQuantityBox(this, QStringLiteral("baseRadius"), QStringLiteral("mm"), 1.0, 10000.0, 5.0,
-                                tr("Automatic bases sit on this circle about the centroid, radially outside each contact"));
+  baseRadius_ = makeQuantityBox(
+      this, QStringLiteral("baseRadius"), QStringLiteral("mm"), 1.0, 10000.0, 5.0,
+      tr("Automatic bases sit on this circle about the centroid, radially outside each contact"));
   connect(baseRadius_, &QDoubleSpinBox::valueChanged, this, [this](double mm) {
     Scenario next = withAutomaticBases(scenario_);
     next.actuators.baseRadius = mm * kMm;
@@ -68,9 +74,8 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
   automaticBases_ = new QPushButton(tr("Automatic bases"), this);
   automaticBases_->setObjectName(QStringLiteral("automaticBasesButton"));
   automaticBases_->setToolTip(tr("Put every base back on the base circle"));
-  connect(automaticBases_, &QPushButton::clicked, this, [this] {
-    emit scenarioEdited(withAutomaticBases(scenario_), tr("Automatic bases"), -1);
-  });
+  connect(automaticBases_, &QPushButton::clicked, this,
+          [this] { emit scenarioEdited(withAutomaticBases(scenario_), tr("Automatic bases"), -1); });
   bases_ = new QLabel(this);
   bases_->setWordWrap(true);
 
@@ -83,8 +88,10 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
     next.actuators.elbowSign = elbow_->itemData(index).toInt();
     emit scenarioEdited(next, tr("Change elbow branch"), -1);
   });
-  l1_ = makeQuantityBox(this, QStringLiteral("armL1"), QStringLiteral("mm"), 1.0, 10000.0, 5.0, tr("Link 1 length"));
-  l2_ = makeQuantityBox(this, QStringLiteral("armL2"), QStringLiteral("mm"), 1.0, 10000.0, 5.0, tr("Link 2 length"));
+  l1_ = makeQuantityBox(this, QStringLiteral("armL1"), QStringLiteral("mm"), 1.0, 10000.0, 5.0,
+                        tr("Link 1 length"));
+  l2_ = makeQuantityBox(this, QStringLiteral("armL2"), QStringLiteral("mm"), 1.0, 10000.0, 5.0,
+                        tr("Link 2 length"));
   connect(l1_, &QDoubleSpinBox::valueChanged, this, [this](double mm) {
     Scenario next = scenario_;
     next.actuators.arm.l1 = mm * kMm;
@@ -116,9 +123,10 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
   armForm->addRow(tr("Link 1"), l1_);
   armForm->addRow(tr("Link 2"), l2_);
 
-  auto* hint = new QLabel(tr("In the scene: drag an actuator along the boundary (it snaps to boundary nodes), drag an "
-                             "arm base to move it, click an actuator to plot its force."),
-                          this);
+  auto* hint =
+      new QLabel(tr("In the scene: drag an actuator along the boundary (it snaps to boundary nodes), drag an "
+                    "arm base to move it, click an actuator to plot its force."),
+                 this);
   hint->setWordWrap(true);
   hint->setStyleSheet(QStringLiteral("color: #555;"));
 
@@ -153,12 +161,13 @@ void ActuatorPanel::setScenario(const Scenario& scenario, const PlanPreview& pre
     reach_->setText(tr("Cannot plan: %1").arg(preview.error));
   } else if (preview.unreachableCount > 0) {
     reach_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold;"));
-    reach_->setText(tr("%n target(s) out of reach of their arm (marked \u2715 in the scene); the run cannot start.",
-                       nullptr, preview.unreachableCount));
+    reach_->setText(
+        tr("%n target(s) out of reach of their arm (marked \u2715 in the scene); the run cannot start.",
+           nullptr, preview.unreachableCount));
   } else {
     reach_->setStyleSheet(QStringLiteral("color: #205020;"));
-    reach_->setText(tr("%n contact(s), every target within reach.", nullptr,
-                       static_cast<int>(preview.contacts.size())));
+    reach_->setText(
+        tr("%n contact(s), every target within reach.", nullptr, static_cast<int>(preview.contacts.size())));
   }
 }
 

@@ -9,7 +9,8 @@ int Autosave::configuredIntervalMs() {
   bool ok = false;
   const int env = qEnvironmentVariableIntValue("RHEOSHAPE_AUTOSAVE_MS", &ok);
   if (ok) return env;
-  return static_cast<int>(QSettings().value(QStringLiteral("recovery/autosaveSeconds"), 60).toDouble() * 1000.0);
+  return static_cast<int>(QSettings().value(QStringLiteral("recovery/autosaveSeconds"), 60).toDouble() *
+                          1000.0);
 }
 
 Autosave::Autosave(Provider provider, QObject* parent) : QObject(parent), provider_(std::move(provider)) {
@@ -20,8 +21,10 @@ Autosave::~Autosave() { finish(); }
 
 void Autosave::setEnabled(bool on) {
   const int interval = configuredIntervalMs();
-  if (on && interval > 0) timer_.start(interval);
-  else timer_.stop();
+  if (on && interval > 0)
+    timer_.start(interval);
+  else
+    timer_.stop();
 }
 
 void Autosave::tick() {
@@ -44,7 +47,8 @@ void Autosave::start() {
   if (key == writtenKey_) return;
   QString error;
   if (!store_.lock(&error)) {
-    if (error != lastError_) std::fprintf(stderr, "rheoshape: autosave is off: %s\n", error.toLocal8Bit().constData());
+    if (error != lastError_)
+      std::fprintf(stderr, "rheoshape: autosave is off: %s\n", error.toLocal8Bit().constData());
     lastError_ = error;
     emit written(error);
     return;
@@ -53,10 +57,14 @@ void Autosave::start() {
   pending_ = std::async(std::launch::async, [this, content = *content] {
     QString result = store_.write(content);
     // Queued to this object: dropped if it is destroyed first (the destructor waits for this thread).
-    QMetaObject::invokeMethod(this, [this, result] {
-      if (!result.isEmpty()) std::fprintf(stderr, "rheoshape: autosave: %s\n", result.toLocal8Bit().constData());
-      emit written(result);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this,
+        [this, result] {
+          if (!result.isEmpty())
+            std::fprintf(stderr, "rheoshape: autosave: %s\n", result.toLocal8Bit().constData());
+          emit written(result);
+        },
+        Qt::QueuedConnection);
     return result;
   });
 }

@@ -13,9 +13,12 @@ QString usageText() {
       "\n"
       "  FILE, --scenario FILE  the scenario to open (default: the bundled default scenario); several files\n"
       "                         are run one after the other, earlier runs staying in the plots\n"
-      "  --run-to SECONDS       run the scenario to this simulated time (default with --export: its end time)\n"
-      "  --export DIR           headless: after the run write window.png, scene.png/.svg, rms.png/.svg/.pdf,\n"
-      "                         forces.png/.svg/.pdf, area.png/.svg/.pdf and the CSV files into DIR, then exit\n"
+      "  --run-to SECONDS       run the scenario to this simulated time (default with --export: its end "
+      "time)\n"
+      "  --export DIR           headless: after the run write window.png, scene.png/.svg, "
+      "rms.png/.svg/.pdf,\n"
+      "                         forces.png/.svg/.pdf, area.png/.svg/.pdf and the CSV files into DIR, then "
+      "exit\n"
       "                         (0: done, 1: the run failed or a file could not be written, 2: bad input)\n");
 }
 
@@ -59,13 +62,15 @@ CommandLine parseCommandLine(const QStringList& args) {
       if (!takeValue(&text)) continue;
       bool ok = false;
       const double t = text.toDouble(&ok);
-      if (!ok || !std::isfinite(t) || t < 0.0) fail(QStringLiteral("--run-to wants a time in seconds >= 0, got '%1'").arg(text));
-      else cl.runTo = t;
+      if (!ok || !std::isfinite(t) || t < 0.0)
+        fail(QStringLiteral("--run-to wants a time in seconds >= 0, got '%1'").arg(text));
+      else
+        cl.runTo = t;
     } else if (arg.startsWith(QLatin1Char('-')) && arg != QStringLiteral("-")) {
       // Qt's own options (-platform, -style, ...) are left to QApplication.
-      static const QStringList qtOptions = {QStringLiteral("-platform"), QStringLiteral("-style"),
+      static const QStringList qtOptions = {QStringLiteral("-platform"),   QStringLiteral("-style"),
                                             QStringLiteral("-stylesheet"), QStringLiteral("-qwindowgeometry"),
-                                            QStringLiteral("-reverse"), QStringLiteral("-qwindowtitle")};
+                                            QStringLiteral("-reverse"),    QStringLiteral("-qwindowtitle")};
       if (qtOptions.contains(arg)) {
         if (arg != QStringLiteral("-reverse")) ++i;
       } else {

@@ -16,7 +16,9 @@
 namespace rheo::ui {
 
 namespace {
-void printError(const QString& text) { std::fprintf(stderr, "rheoshape: %s\n", text.toLocal8Bit().constData()); }
+void printError(const QString& text) {
+  std::fprintf(stderr, "rheoshape: %s\n", text.toLocal8Bit().constData());
+}
 
 // Waits until the controller has answered its last load (loaded or failed).
 bool waitForLoad(SimulationController& controller) {
@@ -39,13 +41,18 @@ bool runOpened(MainWindow& window, std::optional<double> until, const QString& f
   }
   QEventLoop loop;
   QObject::connect(&controller, &SimulationController::targetReached, &loop, &QEventLoop::quit);
-  QObject::connect(&controller, &SimulationController::stateChanged, &loop, [&loop](SimulationController::State s) {
-    if (s == SimulationController::State::Failed || s == SimulationController::State::Finished) loop.quit();
-  });
+  QObject::connect(
+      &controller, &SimulationController::stateChanged, &loop, [&loop](SimulationController::State s) {
+        if (s == SimulationController::State::Failed || s == SimulationController::State::Finished)
+          loop.quit();
+      });
   controller.runTo(until.value_or(controller.endTime()));
   if (controller.state() == SimulationController::State::Running) loop.exec();
   if (controller.state() == SimulationController::State::Failed)
-    printError(QStringLiteral("%1: the run stopped at t = %2 s: %3").arg(file).arg(controller.time()).arg(controller.message()));
+    printError(QStringLiteral("%1: the run stopped at t = %2 s: %3")
+                   .arg(file)
+                   .arg(controller.time())
+                   .arg(controller.message()));
   return true;
 }
 }  // namespace
@@ -73,7 +80,8 @@ int runHeadlessExport(const CommandLine& commandLine) {
   const QStringList errors = window.exportAll(commandLine.exportDir);
   for (const QString& e : errors) printError(e);
   std::fprintf(stdout, "rheoshape: ran %s to t = %g s, wrote %s\n",
-               commandLine.scenarios.join(QStringLiteral(", ")).toLocal8Bit().constData(), window.controller()->time(),
+               commandLine.scenarios.join(QStringLiteral(", ")).toLocal8Bit().constData(),
+               window.controller()->time(),
                QDir::toNativeSeparators(commandLine.exportDir).toLocal8Bit().constData());
   return errors.isEmpty() && !failed ? 0 : 1;
 }
@@ -99,7 +107,8 @@ void applyInteractiveCommandLine(MainWindow& window, const CommandLine& commandL
                                    if (!window.openFile(files[(*next)++], false)) return;
                                    controller->runTo(until.value_or(controller->endTime()));
                                  });
-  QTimer::singleShot(0, controller, [controller, until] { controller->runTo(until.value_or(controller->endTime())); });
+  QTimer::singleShot(0, controller,
+                     [controller, until] { controller->runTo(until.value_or(controller->endTime())); });
 }
 
 }  // namespace rheo::ui

@@ -9,8 +9,8 @@
 #include "ui/recent_files.h"
 #include "ui/recovery_store.h"
 #include "ui/replay_bar.h"
-#include "ui/run_series.h"
 #include "ui/run_controls.h"
+#include "ui/run_series.h"
 #include "ui/scenario_document.h"
 #include "ui/scenario_edits.h"
 #include "ui/scenario_locator.h"
@@ -25,12 +25,12 @@
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QLocale>
 #include <QMenuBar>
-#include <QEventLoop>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSaveFile>
@@ -157,8 +157,8 @@ void MainWindow::buildMenus() {
                         [this] { exportPlotDialog(plots_->areaPlot(), QStringLiteral("area")); });
   exportMenu->addAction(tr("Run data (CSV files)..."), this, &MainWindow::exportDataDialog);
   exportMenu->addSeparator();
-  exportMenu->addAction(tr("Export &all into a folder..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E), this,
-                        &MainWindow::exportAllDialog);
+  exportMenu->addAction(tr("Export &all into a folder..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E),
+                        this, &MainWindow::exportAllDialog);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
   connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::refreshRecentMenu);
@@ -208,12 +208,13 @@ void MainWindow::buildMenus() {
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About RheoShape"), this, [this] {
-    QMessageBox::about(this, tr("About RheoShape"),
-                       tr("<h3>RheoShape %1</h3><p>Shape control of rheological (dough-like) objects by several "
-                          "planar 2-link robot arms: a three-element mass-spring-damper network, an optimisation "
-                          "planner for the contact targets and a computed-torque controller with an optional robust "
-                          "outer loop.</p>")
-                           .arg(QString::fromLatin1(rheo::kVersion)));
+    QMessageBox::about(
+        this, tr("About RheoShape"),
+        tr("<h3>RheoShape %1</h3><p>Shape control of rheological (dough-like) objects by several "
+           "planar 2-link robot arms: a three-element mass-spring-damper network, an optimisation "
+           "planner for the contact targets and a computed-torque controller with an optional robust "
+           "outer loop.</p>")
+            .arg(QString::fromLatin1(rheo::kVersion)));
   });
 }
 
@@ -241,7 +242,8 @@ void MainWindow::wire() {
     Scenario next = document_->scenario();
     ShapeSpec& spec = desired ? next.target : next.initialShape;
     spec = withControlPointMoved(spec, index, position);
-    document_->edit(next, desired ? tr("Move desired control point") : tr("Move initial control point"), gesture);
+    document_->edit(next, desired ? tr("Move desired control point") : tr("Move initial control point"),
+                    gesture);
   });
   connect(scene_, &SceneView::actuatorMoved, this, [this](int contact, int node, int gesture) {
     const PlanPreview& preview = document_->preview();
@@ -257,7 +259,7 @@ void MainWindow::wire() {
   connect(plots_, &PlotsPanel::pickedContactsChanged, this,
           [this] { scene_->setPickedContacts(plots_->pickedColors()); });
   connect(plots_, &PlotsPanel::exportPlotRequested, this, [this](TimeSeriesPlot* plot) {
-    exportPlotDialog(plot, plot == plots_->rmsPlot() ? QStringLiteral("rms")
+    exportPlotDialog(plot, plot == plots_->rmsPlot()      ? QStringLiteral("rms")
                            : plot == plots_->forcesPlot() ? QStringLiteral("forces")
                                                           : QStringLiteral("area"));
   });
@@ -352,17 +354,22 @@ void MainWindow::rebuildSceneContent() {
   }
   scene_->setContent(std::move(content));
   // The moving parts: the replayed frame, or the run's latest state (the rest state before it runs).
-  if (const auto frame = replay_->currentFrame()) showFrame(*frame);
-  else showState();
+  if (const auto frame = replay_->currentFrame())
+    showFrame(*frame);
+  else
+    showState();
 }
 
 QString MainWindow::runLabel() const {
   const Scenario& s = controller_->scenario();
   if (s.type == ScenarioType::PickAndPlace) {
     const QString pads = s.gripper.pad == PadType::Attached ? tr(", attached pads") : QString();
-    return (s.gripper.shapeControl ? tr("pick and place, shape control on") : tr("pick and place, shape control off")) + pads;
+    return (s.gripper.shapeControl ? tr("pick and place, shape control on")
+                                   : tr("pick and place, shape control off")) +
+           pads;
   }
-  const int count = s.actuators.nodes.empty() ? s.actuators.count : static_cast<int>(s.actuators.nodes.size());
+  const int count =
+      s.actuators.nodes.empty() ? s.actuators.count : static_cast<int>(s.actuators.nodes.size());
   QString label = tr("%1 act. %2").arg(count).arg(presetName(presetOf(s.target)).toLower());
   if (s.controller.robust.enabled) label += tr(" robust");
   if (!(s.plant == s.model)) label += tr(" mismatch");
@@ -425,12 +432,14 @@ void MainWindow::showFrame(int index) {
   const Frame& frame = frames[static_cast<std::size_t>(index)];
   SceneState state;
   state.nodes.resize(frame.nodes.size() / 2);
-  for (std::size_t i = 0; i < state.nodes.size(); ++i) state.nodes[i] = Vec2(frame.nodes[2 * i], frame.nodes[2 * i + 1]);
+  for (std::size_t i = 0; i < state.nodes.size(); ++i)
+    state.nodes[i] = Vec2(frame.nodes[2 * i], frame.nodes[2 * i + 1]);
   state.tension.assign(frame.tension.begin(), frame.tension.end());
   state.armAngles.resize(frame.armAngles.size() / 2);
   for (std::size_t i = 0; i < state.armAngles.size(); ++i)
     state.armAngles[i] = Eigen::Vector2d(frame.armAngles[2 * i], frame.armAngles[2 * i + 1]);
-  for (std::size_t i = 0; i + 1 < frame.fingers.size(); i += 2) state.fingers.emplace_back(frame.fingers[i], frame.fingers[i + 1]);
+  for (std::size_t i = 0; i + 1 < frame.fingers.size(); i += 2)
+    state.fingers.emplace_back(frame.fingers[i], frame.fingers[i + 1]);
   // Slip and forces are recorded per sample, not per frame: take them from the sample at the frame's time.
   const auto& samples = controller_->recording().samples;
   if (!samples.empty() && !state.fingers.empty()) {
@@ -443,7 +452,9 @@ void MainWindow::showFrame(int index) {
       }
   }
   state.time = frame.t;
-  state.caption = tr("%1   replay t = %2 s").arg(QString::fromStdString(controller_->scenario().name)).arg(frame.t, 0, 'f', 2);
+  state.caption = tr("%1   replay t = %2 s")
+                      .arg(QString::fromStdString(controller_->scenario().name))
+                      .arg(frame.t, 0, 'f', 2);
   scene_->setState(state);
   plots_->setCursorTime(frame.t);
 }
@@ -456,21 +467,22 @@ void MainWindow::updatePreviewStatus() {
     return;
   }
   previewStatus_->setStyleSheet(preview.unreachableCount ? QStringLiteral("color: #b00000;") : QString());
-  previewStatus_->setText(tr("%1 nodes, %2 elements, %3 contacts%4; desired area %5 mm\u00b2, object %6 mm\u00b2")
-                              .arg(preview.mesh.nodeCount())
-                              .arg(preview.mesh.elementCount())
-                              .arg(preview.contacts.size())
-                              .arg(preview.unreachableCount ? tr(" (%1 unreachable)").arg(preview.unreachableCount)
-                                                            : QString())
-                              .arg(preview.desiredArea * 1e6, 0, 'f', 1)
-                              .arg(preview.initialArea * 1e6, 0, 'f', 1));
+  previewStatus_->setText(
+      tr("%1 nodes, %2 elements, %3 contacts%4; desired area %5 mm\u00b2, object %6 mm\u00b2")
+          .arg(preview.mesh.nodeCount())
+          .arg(preview.mesh.elementCount())
+          .arg(preview.contacts.size())
+          .arg(preview.unreachableCount ? tr(" (%1 unreachable)").arg(preview.unreachableCount) : QString())
+          .arg(preview.desiredArea * 1e6, 0, 'f', 1)
+          .arg(preview.initialArea * 1e6, 0, 'f', 1));
 }
 
 void MainWindow::updateTitle() {
-  const QString name = document_->fileName().isEmpty()
-                           ? (exampleDocument_ ? tr("%1 (example)").arg(QString::fromStdString(document_->scenario().name))
-                                               : tr("Untitled"))
-                           : QFileInfo(document_->fileName()).fileName();
+  const QString name =
+      document_->fileName().isEmpty()
+          ? (exampleDocument_ ? tr("%1 (example)").arg(QString::fromStdString(document_->scenario().name))
+                              : tr("Untitled"))
+          : QFileInfo(document_->fileName()).fileName();
   setWindowTitle(document_->isRecovered() ? tr("%1 (recovered)[*] - RheoShape").arg(name)
                                           : tr("%1[*] - RheoShape").arg(name));
   setWindowModified(document_->isDirty());
@@ -507,10 +519,12 @@ bool MainWindow::openFile(const QString& path, bool askToSave) {
     // Parse first: a broken file must not cost the user the current scenario, nor a prompt.
     scenario = loadScenario(QFile::encodeName(path).toStdString());
   } catch (const ScenarioError& e) {
-    showError(tr("Cannot open scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    showError(tr("Cannot open scenario"),
+              tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
     return false;
   } catch (const std::exception& e) {
-    showError(tr("Cannot open scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    showError(tr("Cannot open scenario"),
+              tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
     return false;
   }
   if (askToSave && !maybeSave()) return false;
@@ -559,7 +573,8 @@ bool MainWindow::saveTo(const QString& path) {
   try {
     saveScenario(document_->scenario(), QFile::encodeName(path).toStdString());
   } catch (const std::exception& e) {
-    showError(tr("Cannot save scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    showError(tr("Cannot save scenario"),
+              tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
     return false;
   }
   exampleDocument_ = false;
@@ -592,9 +607,10 @@ bool MainWindow::save() {
 
 bool MainWindow::saveAs() {
   QSettings settings;
-  QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"),
-                                              settings.value(QStringLiteral("folders/scenarios"), QDir::homePath()).toString(),
-                                              tr("Scenario files (*.json)"));
+  QString path = QFileDialog::getSaveFileName(
+      this, tr("Save scenario"),
+      settings.value(QStringLiteral("folders/scenarios"), QDir::homePath()).toString(),
+      tr("Scenario files (*.json)"));
   if (path.isEmpty()) return false;
   if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".json");
   return saveTo(path);
@@ -619,8 +635,9 @@ void MainWindow::refreshExamplesMenu() {
   for (const QString& path : files) {
     QString title = QFileInfo(path).completeBaseName();
     try {
-      title = QStringLiteral("%1  (%2)").arg(QString::fromStdString(loadScenario(QFile::encodeName(path).toStdString()).name),
-                                             QFileInfo(path).fileName());
+      title = QStringLiteral("%1  (%2)")
+                  .arg(QString::fromStdString(loadScenario(QFile::encodeName(path).toStdString()).name),
+                       QFileInfo(path).fileName());
     } catch (const std::exception&) {
       title += tr("  (invalid)");
     }
@@ -669,11 +686,13 @@ QStringList MainWindow::exportAll(const QString& dir) {
   const auto check = [&](bool ok, const QString& name) {
     if (!ok) errors << tr("cannot write %1").arg(out.filePath(name));
   };
-  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()}) plot->refreshNow();
+  for (TimeSeriesPlot* plot : {plots_->rmsPlot(), plots_->forcesPlot(), plots_->areaPlot()})
+    plot->refreshNow();
   {
     const QPixmap window = grab();
     QSaveFile file(out.filePath(QStringLiteral("window.png")));
-    check(file.open(QIODevice::WriteOnly) && window.save(&file, "PNG") && file.commit(), QStringLiteral("window.png"));
+    check(file.open(QIODevice::WriteOnly) && window.save(&file, "PNG") && file.commit(),
+          QStringLiteral("window.png"));
   }
   const QSize sceneSize = scene_->size();
   check(scene_->savePng(out.filePath(QStringLiteral("scene.png")), sceneSize), QStringLiteral("scene.png"));
@@ -691,7 +710,8 @@ QStringList MainWindow::exportAll(const QString& dir) {
 }
 
 void MainWindow::exportSceneDialog() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export scene"), QDir(exportFolder()).filePath(QStringLiteral("scene.png")),
+  QString path = QFileDialog::getSaveFileName(this, tr("Export scene"),
+                                              QDir(exportFolder()).filePath(QStringLiteral("scene.png")),
                                               tr("PNG image (*.png);;SVG drawing (*.svg)"));
   if (path.isEmpty()) return;
   rememberExportFolder(QFileInfo(path).absolutePath());
@@ -702,15 +722,19 @@ void MainWindow::exportSceneDialog() {
 }
 
 void MainWindow::exportPlotDialog(TimeSeriesPlot* plot, const QString& baseName) {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QDir(exportFolder()).filePath(baseName + QStringLiteral(".png")),
-                                              tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"));
+  QString path = QFileDialog::getSaveFileName(
+      this, tr("Export plot"), QDir(exportFolder()).filePath(baseName + QStringLiteral(".png")),
+      tr("PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"));
   if (path.isEmpty()) return;
   rememberExportFolder(QFileInfo(path).absolutePath());
   const QString suffix = QFileInfo(path).suffix().toLower();
   bool ok = false;
-  if (suffix == QStringLiteral("svg")) ok = plot->saveSvg(path);
-  else if (suffix == QStringLiteral("pdf")) ok = plot->savePdf(path);
-  else ok = plot->savePng(suffix == QStringLiteral("png") ? path : path + QStringLiteral(".png"));
+  if (suffix == QStringLiteral("svg"))
+    ok = plot->saveSvg(path);
+  else if (suffix == QStringLiteral("pdf"))
+    ok = plot->savePdf(path);
+  else
+    ok = plot->savePng(suffix == QStringLiteral("png") ? path : path + QStringLiteral(".png"));
   if (!ok) showError(tr("Export plot"), tr("Cannot write %1").arg(path));
 }
 
@@ -718,8 +742,11 @@ void MainWindow::exportDataDialog() {
   const QString dir = QFileDialog::getExistingDirectory(this, tr("Export run data into"), exportFolder());
   if (dir.isEmpty()) return;
   rememberExportFolder(dir);
-  if (const QString error = exportRunData(dir); !error.isEmpty()) showError(tr("Export run data"), error);
-  else statusBar()->showMessage(tr("Wrote timeseries.csv, forces.csv, shapes.csv and summary.json into %1").arg(dir), 5000);
+  if (const QString error = exportRunData(dir); !error.isEmpty())
+    showError(tr("Export run data"), error);
+  else
+    statusBar()->showMessage(
+        tr("Wrote timeseries.csv, forces.csv, shapes.csv and summary.json into %1").arg(dir), 5000);
 }
 
 void MainWindow::exportAllDialog() {
@@ -727,8 +754,10 @@ void MainWindow::exportAllDialog() {
   if (dir.isEmpty()) return;
   rememberExportFolder(dir);
   const QStringList errors = exportAll(dir);
-  if (!errors.isEmpty()) showError(tr("Export all"), errors.join(QLatin1Char('\n')));
-  else statusBar()->showMessage(tr("Exported pictures and data into %1").arg(dir), 5000);
+  if (!errors.isEmpty())
+    showError(tr("Export all"), errors.join(QLatin1Char('\n')));
+  else
+    statusBar()->showMessage(tr("Exported pictures and data into %1").arg(dir), 5000);
 }
 
 // ---- settings -----------------------------------------------------------------------------------
@@ -775,7 +804,8 @@ std::optional<RecoveryContent> MainWindow::unsavedWork() const {
   // A run is worth keeping once it has advanced, until it is exported; it must be of this scenario
   // (right after an edit the controller may still hold the previous one's).
   const bool runUnsaved = !recording.samples.empty() && recording.samples.back().t > 0.0 &&
-                          exportedRunRevision_ != runRevision() && scenarioToJson(controller_->scenario()) == scenarioJson;
+                          exportedRunRevision_ != runRevision() &&
+                          scenarioToJson(controller_->scenario()) == scenarioJson;
   if (!document_->isDirty() && !runUnsaved) return std::nullopt;
   RecoveryContent content;
   content.scenarioJson = scenarioJson;
@@ -786,7 +816,8 @@ std::optional<RecoveryContent> MainWindow::unsavedWork() const {
     if (!runCopy_ || runCopyRevision_ != revision) {
       auto run = std::make_shared<RecordedRun>();
       run->recording = recording;  // the GUI's own mirror: no lock on the worker's Simulation
-      run->info.status = controller_->state() == SimulationController::State::Failed ? RunStatus::Error : RunStatus::Finished;
+      run->info.status = controller_->state() == SimulationController::State::Failed ? RunStatus::Error
+                                                                                     : RunStatus::Finished;
       run->info.message = controller_->message().toStdString();
       run->info.steps = controller_->steps();
       run->wallSeconds = controller_->runInfo().wallSeconds;
@@ -815,10 +846,11 @@ RecoveryChoice MainWindow::askAboutRecovery(const RecoveryOffer& offer) {
 
 namespace {
 QString describe(const RecoveredWork& work) {
-  const QString file = work.originalPath.isEmpty() ? MainWindow::tr("untitled")
-                                                   : QDir::toNativeSeparators(work.originalPath);
-  QString text = MainWindow::tr("RheoShape did not close normally. This unsaved work was kept:\n\n"
-                                "Scenario \"%1\" (%2)%3\n")
+  const QString file =
+      work.originalPath.isEmpty() ? MainWindow::tr("untitled") : QDir::toNativeSeparators(work.originalPath);
+  QString text = MainWindow::tr(
+                     "RheoShape did not close normally. This unsaved work was kept:\n\n"
+                     "Scenario \"%1\" (%2)%3\n")
                      .arg(QString::fromStdString(work.scenario.name), file,
                           work.dirty ? MainWindow::tr(", with unsaved changes") : QString());
   if (work.run && !work.run->recording.samples.empty())
@@ -847,7 +879,8 @@ bool MainWindow::offerRecovery() {
       offer.text = describe(work);
     } else {
       offer.text = tr("RheoShape did not close normally, and the work it kept cannot be read:\n\n%1\n\n"
-                      "Discard it, or keep it for later?").arg(error);
+                      "Discard it, or keep it for later?")
+                       .arg(error);
     }
     const RecoveryChoice choice = recoveryChooser_ ? recoveryChooser_(offer) : askAboutRecovery(offer);
     if (choice == RecoveryChoice::Restore && offer.work) {
@@ -860,9 +893,12 @@ bool MainWindow::offerRecovery() {
         connect(controller_, &SimulationController::loadFailed, &loop, &QEventLoop::quit);
         loop.exec();
       }
-      const bool runBack = !work.run || controller_->recording().samples.size() == work.run->recording.samples.size();
-      if (runBack && autosave_->saveNow().isEmpty()) entry.remove();
-      else entry.release();
+      const bool runBack =
+          !work.run || controller_->recording().samples.size() == work.run->recording.samples.size();
+      if (runBack && autosave_->saveNow().isEmpty())
+        entry.remove();
+      else
+        entry.release();
     } else if (choice == RecoveryChoice::Discard) {
       entry.remove();
     } else {
@@ -874,12 +910,13 @@ bool MainWindow::offerRecovery() {
 
 void MainWindow::restoreRecoveredWork(const RecoveredWork& work) {
   exampleDocument_ = false;
-  document_->resetRecovered(work.scenario, work.originalPath);  // a fresh run of it is queued ...
+  document_->resetRecovered(work.scenario, work.originalPath);       // a fresh run of it is queued ...
   if (work.run) controller_->loadRecorded(work.scenario, work.run);  // ... and replaced by the recorded one
   exportedRunRevision_.reset();
   scene_->fitToView();
   updateTitle();
-  statusBar()->showMessage(tr("Recovered unsaved work from %1").arg(QLocale().toString(work.savedAt, QLocale::ShortFormat)), 8000);
+  statusBar()->showMessage(
+      tr("Recovered unsaved work from %1").arg(QLocale().toString(work.savedAt, QLocale::ShortFormat)), 8000);
 }
 
 }  // namespace rheo::ui

@@ -166,7 +166,7 @@ private:
   bool exampleDocument_ = false;
   Autosave* autosave_ = nullptr;
   RecoveryChooser recoveryChooser_;
-  std::optional<quint64> exportedRunRevision_;  // the run as last exported: it is saved
+  std::optional<quint64> exportedRunRevision_;          // the run as last exported: it is saved
   mutable std::shared_ptr<const RecordedRun> runCopy_;  // autosave's copy of the recording, per revision
   mutable quint64 runCopyRevision_ = 0;
 };

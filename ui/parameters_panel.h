@@ -31,8 +31,8 @@ private:
   void addQuantity(QFormLayout* form, const QString& objectName, const QString& label, const QString& unit,
                    double minimum, double maximum, double step, const QString& toolTip, Access access,
                    double stepFactor = 0.0);
-  void addInteger(QFormLayout* form, const QString& objectName, const QString& label, int minimum, int maximum,
-                  const QString& toolTip, std::function<int&(Scenario&)> access,
+  void addInteger(QFormLayout* form, const QString& objectName, const QString& label, int minimum,
+                  int maximum, const QString& toolTip, std::function<int&(Scenario&)> access,
                   std::function<void(Scenario&)> after = {});
   void addCheck(QFormLayout* form, const QString& objectName, const QString& label, const QString& toolTip,
                 std::function<bool&(Scenario&)> access);

@@ -15,9 +15,9 @@
 namespace rheo::ui {
 
 namespace {
-const QColor kPickPalette[] = {QColor(31, 119, 180), QColor(214, 39, 40), QColor(44, 160, 44),
+const QColor kPickPalette[] = {QColor(31, 119, 180),  QColor(214, 39, 40),  QColor(44, 160, 44),
                                QColor(148, 103, 189), QColor(255, 127, 14), QColor(23, 190, 207),
-                               QColor(140, 86, 75),  QColor(227, 119, 194)};
+                               QColor(140, 86, 75),   QColor(227, 119, 194)};
 const QColor kRmsColor(31, 119, 180);
 const QColor kAreaColor(44, 120, 44);
 QString shapingRmsTitle() { return PlotsPanel::tr("RMS shape error at the actuation points"); }
@@ -95,8 +95,10 @@ bool PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& p
                           const QString& currentLabel) {
   const bool hadData = rms_->traceData(QStringLiteral("rms")).size() > 1;
   for (TimeSeriesPlot* plot : {rms_, forces_, area_}) {
-    if (hadData) plot->archiveTraces(previousLabel);
-    else plot->clearTraces();
+    if (hadData)
+      plot->archiveTraces(previousLabel);
+    else
+      plot->clearTraces();
   }
   contacts_ = contacts;
   shownSamples_ = 0;
@@ -155,7 +157,9 @@ void PlotsPanel::update(const std::vector<Sample>& samples) {
 }
 
 QString PlotsPanel::contactName(int c) const {
-  const double angle = c >= 0 && c < static_cast<int>(contacts_.size()) ? contacts_[static_cast<std::size_t>(c)].angleDeg : 0.0;
+  const double angle = c >= 0 && c < static_cast<int>(contacts_.size())
+                           ? contacts_[static_cast<std::size_t>(c)].angleDeg
+                           : 0.0;
   const QString component = component_ == ForceComponent::X   ? QStringLiteral("Fx")
                             : component_ == ForceComponent::Y ? QStringLiteral("Fy")
                                                               : QStringLiteral("|F|");
@@ -192,17 +196,19 @@ void PlotsPanel::rebuildForces(const std::vector<Sample>& samples) {
 void PlotsPanel::togglePick(int contact, const std::vector<Sample>& samples) {
   if (contact < 0 || contact >= static_cast<int>(contacts_.size())) return;
   const auto it = std::find(picked_.begin(), picked_.end(), contact);
-  if (it == picked_.end()) picked_.push_back(contact);
-  else picked_.erase(it);
-  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(
-                                                                            std::min(shownSamples_, samples.size()))));
+  if (it == picked_.end())
+    picked_.push_back(contact);
+  else
+    picked_.erase(it);
+  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                                                           shownSamples_, samples.size()))));
   emit pickedContactsChanged();
 }
 
 void PlotsPanel::setForceComponent(ForceComponent component, const std::vector<Sample>& samples) {
   component_ = component;
-  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(
-                                                                            std::min(shownSamples_, samples.size()))));
+  rebuildForces(std::vector<Sample>(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                                                           shownSamples_, samples.size()))));
   forces_->autoscale();
   if (componentBox_->currentData().toInt() != int(component)) {
     const QSignalBlocker block(componentBox_);

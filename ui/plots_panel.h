@@ -36,7 +36,8 @@ public:
   /// `previousLabel`; the picks go back to the contacts nearest 0, 50 and 90 degrees.
   /// currentLabel names the new run's RMS and area traces in the legends.
   /// Returns whether the previous run was kept (it had data).
-  bool startRun(const std::vector<Contact>& contacts, const QString& previousLabel, const QString& currentLabel = {});
+  bool startRun(const std::vector<Contact>& contacts, const QString& previousLabel,
+                const QString& currentLabel = {});
   /// Appends whatever samples arrived since the last call (samples is the full recording so far).
   void update(const std::vector<Sample>& samples);
 

@@ -54,15 +54,19 @@ bool StaleRecoveryEntry::read(RecoveredWork* work, QString* error) const {
   const QByteArray text = file.readAll();
   try {
     const nlohmann::json j = nlohmann::json::parse(text.constData(), text.constData() + text.size());
-    if (!j.is_object() || j.value("format", std::string()) != kFormat) throw std::runtime_error("not a recovery entry");
+    if (!j.is_object() || j.value("format", std::string()) != kFormat)
+      throw std::runtime_error("not a recovery entry");
     if (j.value("version", 0) != kVersion)
-      throw std::runtime_error("unsupported recovery entry version " + j.value("version", nlohmann::json()).dump());
+      throw std::runtime_error("unsupported recovery entry version " +
+                               j.value("version", nlohmann::json()).dump());
     RecoveredWork w;
     w.originalPath = QString::fromStdString(j.at("original_path").get<std::string>());
     w.dirty = j.at("dirty").get<bool>();
-    w.savedAt = QDateTime::fromString(QString::fromStdString(j.at("saved_at").get<std::string>()), Qt::ISODateWithMs);
+    w.savedAt =
+        QDateTime::fromString(QString::fromStdString(j.at("saved_at").get<std::string>()), Qt::ISODateWithMs);
     // Relative mesh files are taken from the original file's folder, as when it was opened.
-    const QString baseDir = w.originalPath.isEmpty() ? QStringLiteral(".") : QFileInfo(w.originalPath).absolutePath();
+    const QString baseDir =
+        w.originalPath.isEmpty() ? QStringLiteral(".") : QFileInfo(w.originalPath).absolutePath();
     w.scenario = parseScenario(j.at("scenario").dump(), encoded(baseDir));
     const nlohmann::json& run = j.at("run");
     if (!run.is_null()) {
@@ -102,7 +106,8 @@ void StaleRecoveryEntry::release() {
 QString RecoveryStore::defaultRoot() {
   const QString env = qEnvironmentVariable("RHEOSHAPE_RECOVERY_DIR");
   if (!env.isEmpty()) return env;
-  return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).filePath(QStringLiteral("recovery"));
+  return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation))
+      .filePath(QStringLiteral("recovery"));
 }
 
 RecoveryStore::RecoveryStore(QString root)
@@ -163,7 +168,8 @@ QString RecoveryStore::write(const RecoveryContent& content) {
     }
     writeFileAtomically(encoded(dir.filePath(kEntryFile)), j.dump(1) + "\n");
     // Only now is the previous run file no longer named by entry.json.
-    if (!previousRunFile.isEmpty() && previousRunFile != writtenRunFile_) QFile::remove(dir.filePath(previousRunFile));
+    if (!previousRunFile.isEmpty() && previousRunFile != writtenRunFile_)
+      QFile::remove(dir.filePath(previousRunFile));
   } catch (const std::exception& e) {
     return QString::fromStdString(e.what());
   }
@@ -198,7 +204,8 @@ std::vector<StaleRecoveryEntry> RecoveryStore::findStale() const {
     }
     found.emplace_back(entry.lastModified(), std::move(stale));
   }
-  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<StaleRecoveryEntry> entries;
   for (auto& f : found) entries.push_back(std::move(f.second));
   return entries;

@@ -68,7 +68,10 @@ void ReplayBar::showFrame(int index) {
 void ReplayBar::updateLabel() {
   const int n = frames_ ? static_cast<int>(frames_->size()) : 0;
   if (current_ && frames_ && *current_ < n) {
-    label_->setText(tr("frame %1/%2, t = %3 s").arg(*current_ + 1).arg(n).arg((*frames_)[static_cast<std::size_t>(*current_)].t, 0, 'f', 2));
+    label_->setText(tr("frame %1/%2, t = %3 s")
+                        .arg(*current_ + 1)
+                        .arg(n)
+                        .arg((*frames_)[static_cast<std::size_t>(*current_)].t, 0, 'f', 2));
   } else {
     label_->setText(n > 0 ? tr("live (%1 frames)").arg(n) : tr("no frames yet"));
   }

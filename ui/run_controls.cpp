@@ -20,7 +20,8 @@ int RunControls::positionForSpeed(double speed) {
   return std::clamp(static_cast<int>(std::lround(40.0 + 20.0 * std::log10(speed))), 0, kFastest - 1);
 }
 
-RunControls::RunControls(SimulationController* controller, QWidget* parent) : QWidget(parent), controller_(controller) {
+RunControls::RunControls(SimulationController* controller, QWidget* parent)
+    : QWidget(parent), controller_(controller) {
   run_ = new QAction(style()->standardIcon(QStyle::SP_MediaPlay), tr("&Run"), this);
   run_->setObjectName(QStringLiteral("runAction"));
   run_->setShortcut(Qt::Key_F5);
@@ -55,8 +56,9 @@ RunControls::RunControls(SimulationController* controller, QWidget* parent) : QW
     speedLabel_->setText(speed > 0.0 ? QStringLiteral("%1\u00d7").arg(speed, 0, 'g', 2) : tr("fastest"));
   });
   speed_->setValue(positionForSpeed(controller_->speed()));
-  speedLabel_->setText(controller_->speed() > 0.0 ? QStringLiteral("%1\u00d7").arg(controller_->speed(), 0, 'g', 2)
-                                                  : tr("fastest"));
+  speedLabel_->setText(controller_->speed() > 0.0
+                           ? QStringLiteral("%1\u00d7").arg(controller_->speed(), 0, 'g', 2)
+                           : tr("fastest"));
 
   time_ = new QLabel(this);
   time_->setObjectName(QStringLiteral("timeLabel"));
@@ -97,12 +99,14 @@ void RunControls::refresh() {
   using State = SimulationController::State;
   const State state = controller_->state();
   const bool loading = controller_->isLoading();
-  const bool canAdvance = state == State::Ready || state == State::Paused || (state == State::Empty && loading);
+  const bool canAdvance =
+      state == State::Ready || state == State::Paused || (state == State::Empty && loading);
   run_->setEnabled(canAdvance);
   step_->setEnabled(canAdvance);
   pause_->setEnabled(state == State::Running);
   reset_->setEnabled(state != State::Empty || !controller_->message().isEmpty());
-  time_->setText(tr("t = %1 s / %2 s").arg(controller_->time(), 0, 'f', 2).arg(controller_->endTime(), 0, 'g', 4));
+  time_->setText(
+      tr("t = %1 s / %2 s").arg(controller_->time(), 0, 'f', 2).arg(controller_->endTime(), 0, 'g', 4));
   factor_->setText(controller_->realTimeFactor() > 0.0
                        ? tr("RTF %1\u00d7").arg(controller_->realTimeFactor(), 0, 'g', 3)
                        : tr("RTF \u2013"));

@@ -50,7 +50,8 @@ QVector<QPointF> fingerForceSeries(const std::vector<Sample>& samples, int finge
   return out;
 }
 
-std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts, const std::vector<double>& anglesDeg) {
+std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts,
+                                       const std::vector<double>& anglesDeg) {
   std::vector<int> picked;
   for (double wanted : anglesDeg) {
     int best = -1;
@@ -70,7 +71,8 @@ std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts, con
 
 int frameNearestTime(const std::vector<Frame>& frames, double t) {
   if (frames.empty()) return -1;
-  auto it = std::lower_bound(frames.begin(), frames.end(), t, [](const Frame& f, double x) { return f.t < x; });
+  auto it =
+      std::lower_bound(frames.begin(), frames.end(), t, [](const Frame& f, double x) { return f.t < x; });
   if (it == frames.end()) return static_cast<int>(frames.size()) - 1;
   if (it != frames.begin() && std::abs((it - 1)->t - t) <= std::abs(it->t - t)) --it;
   return static_cast<int>(it - frames.begin());

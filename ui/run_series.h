@@ -27,7 +27,8 @@ QVector<QPointF> fingerForceSeries(const std::vector<Sample>& samples, int finge
 
 /// For each angle (deg), the contact whose initial polar angle is nearest to it (distance on the
 /// circle). The paper's Figs. 12-13 show the contacts at 0, 50 and 90 degrees. Duplicates removed.
-std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts, const std::vector<double>& anglesDeg);
+std::vector<int> contactsNearestAngles(const std::vector<Contact>& contacts,
+                                       const std::vector<double>& anglesDeg);
 
 /// The frame whose time is nearest to t (s); -1 when there are none. frames sorted by t.
 int frameNearestTime(const std::vector<Frame>& frames, double t);

@@ -6,7 +6,10 @@ namespace rheo::ui {
 
 ScenarioEditCommand::ScenarioEditCommand(ScenarioDocument* document, Scenario before, Scenario after,
                                          const QString& text, int mergeId)
-    : QUndoCommand(text), document_(document), before_(std::move(before)), after_(std::move(after)),
+    : QUndoCommand(text),
+      document_(document),
+      before_(std::move(before)),
+      after_(std::move(after)),
       mergeId_(mergeId) {}
 
 void ScenarioEditCommand::undo() { document_->setScenario(before_); }

@@ -29,8 +29,8 @@ int actuatorNodeEntry(const Mesh& mesh, int meshNode) {
   return it == mesh.boundary.end() ? -1 : static_cast<int>(it - mesh.boundary.begin());
 }
 
-Scenario withActuatorMoved(Scenario scenario, const Mesh& mesh, const std::vector<Contact>& contacts, int index,
-                           int meshNode) {
+Scenario withActuatorMoved(Scenario scenario, const Mesh& mesh, const std::vector<Contact>& contacts,
+                           int index, int meshNode) {
   if (index < 0 || index >= static_cast<int>(contacts.size())) return scenario;
   std::vector<int> nodes;
   nodes.reserve(contacts.size());
@@ -44,7 +44,8 @@ Scenario withActuatorMoved(Scenario scenario, const Mesh& mesh, const std::vecto
   return scenario;
 }
 
-Scenario withBaseMoved(Scenario scenario, const std::vector<Contact>& contacts, int index, const Vec2& position) {
+Scenario withBaseMoved(Scenario scenario, const std::vector<Contact>& contacts, int index,
+                       const Vec2& position) {
   if (index < 0 || index >= static_cast<int>(contacts.size())) return scenario;
   std::vector<Vec2> bases;
   bases.reserve(contacts.size());

@@ -18,10 +18,11 @@ Scenario withEquidistantActuators(Scenario scenario);
 Scenario withAutomaticBases(Scenario scenario);
 /// Contact `index` moved to boundary node `meshNode` (an index into Mesh::nodes): writes
 /// ActuatorSpec::nodes for every contact from the planned ones, so the others stay where they are.
-Scenario withActuatorMoved(Scenario scenario, const Mesh& mesh, const std::vector<Contact>& contacts, int index,
-                           int meshNode);
+Scenario withActuatorMoved(Scenario scenario, const Mesh& mesh, const std::vector<Contact>& contacts,
+                           int index, int meshNode);
 /// Arm base `index` moved to `position` (m): writes ActuatorSpec::bases for every arm.
-Scenario withBaseMoved(Scenario scenario, const std::vector<Contact>& contacts, int index, const Vec2& position);
+Scenario withBaseMoved(Scenario scenario, const std::vector<Contact>& contacts, int index,
+                       const Vec2& position);
 
 /// The value ActuatorSpec::nodes stores for a mesh node: the position of that node in
 /// Mesh::boundary (the scenario format counts boundary nodes, so a file stays valid when the

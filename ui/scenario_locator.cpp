@@ -11,7 +11,8 @@ QStringList scenarioDirectoryCandidates() {
   const QString fromEnvironment = qEnvironmentVariable("RHEOSHAPE_SCENARIO_DIR");
   if (!fromEnvironment.isEmpty()) candidates << fromEnvironment;
   if (QCoreApplication::instance())
-    candidates << QDir(QCoreApplication::applicationDirPath()).absoluteFilePath(QStringLiteral("../share/rheoshape/scenarios"));
+    candidates << QDir(QCoreApplication::applicationDirPath())
+                      .absoluteFilePath(QStringLiteral("../share/rheoshape/scenarios"));
 #ifdef RHEOSHAPE_SOURCE_SCENARIO_DIR
   candidates << QStringLiteral(RHEOSHAPE_SOURCE_SCENARIO_DIR);
 #endif

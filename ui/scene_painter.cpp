@@ -80,11 +80,13 @@ void paintMesh(QPainter& p, const SceneContent& content, const ViewTransform& vi
   const bool haveTension = content.tension.size() == content.mesh.elements.size();
   for (std::size_t e = 0; e < content.mesh.elements.size(); ++e) {
     const auto& el = content.mesh.elements[e];
-    if (el[0] < 0 || el[1] < 0 || el[0] >= static_cast<int>(nodes.size()) || el[1] >= static_cast<int>(nodes.size()))
+    if (el[0] < 0 || el[1] < 0 || el[0] >= static_cast<int>(nodes.size()) ||
+        el[1] >= static_cast<int>(nodes.size()))
       continue;
     const QColor color = haveTension ? tensionColor(content.tension[e], range) : QColor(190, 190, 190);
     p.setPen(cosmeticPen(color, haveTension ? 1.6 : 1.0));
-    p.drawLine(view.toWidget(nodes[static_cast<std::size_t>(el[0])]), view.toWidget(nodes[static_cast<std::size_t>(el[1])]));
+    p.drawLine(view.toWidget(nodes[static_cast<std::size_t>(el[0])]),
+               view.toWidget(nodes[static_cast<std::size_t>(el[1])]));
   }
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(60, 60, 60));
@@ -96,7 +98,8 @@ void paintBoundary(QPainter& p, const SceneContent& content, const ViewTransform
   if (content.mesh.boundary.empty()) return;
   QPolygonF polygon;
   for (int b : content.mesh.boundary)
-    if (b >= 0 && b < static_cast<int>(nodes.size())) polygon << view.toWidget(nodes[static_cast<std::size_t>(b)]);
+    if (b >= 0 && b < static_cast<int>(nodes.size()))
+      polygon << view.toWidget(nodes[static_cast<std::size_t>(b)]);
   if (polygon.isEmpty()) return;
   polygon << polygon.front();
   p.setPen(cosmeticPen(kBoundaryColor, 2.0));
@@ -181,7 +184,8 @@ void paintHandles(QPainter& p, const SceneContent& content, const ViewTransform&
   p.drawPolyline(toPolygon(content.controlPoints, view));
   p.setPen(cosmeticPen(color.darker(140), 1.2));
   p.setBrush(color);
-  for (const Vec2& q : content.controlPoints) p.drawRect(QRectF(view.toWidget(q) - QPointF(4, 4), QSizeF(8, 8)));
+  for (const Vec2& q : content.controlPoints)
+    p.drawRect(QRectF(view.toWidget(q) - QPointF(4, 4), QSizeF(8, 8)));
 }
 
 void paintTensionLegend(QPainter& p, const QRectF& viewport, double range) {
@@ -191,7 +195,8 @@ void paintTensionLegend(QPainter& p, const QRectF& viewport, double range) {
   const double labelWidth = fm.horizontalAdvance(QStringLiteral("-0.000e+00 N"));
   const QRectF bar(viewport.right() - labelWidth - w - 14.0, viewport.top() + 14.0 + fm.height(), w, h);
   QLinearGradient gradient(bar.topLeft(), bar.bottomLeft());
-  for (int k = 0; k <= 10; ++k) gradient.setColorAt(k / 10.0, tensionColor(range * (1.0 - 2.0 * k / 10.0), range));
+  for (int k = 0; k <= 10; ++k)
+    gradient.setColorAt(k / 10.0, tensionColor(range * (1.0 - 2.0 * k / 10.0), range));
   p.setPen(cosmeticPen(Qt::black, 1.0));
   p.setBrush(gradient);
   p.drawRect(bar);
@@ -274,7 +279,8 @@ void paintScaleBar(QPainter& p, const ViewTransform& view, const QRectF& viewpor
   p.drawLine(left + QPointF(0, -5), left + QPointF(0, 5));
   p.drawLine(right + QPointF(0, -5), right + QPointF(0, 5));
   const double mm = metres * 1000.0;
-  const QString text = mm >= 1.0 ? QString::asprintf("%g mm", mm) : QString::asprintf("%g \u00b5m", mm * 1000.0);
+  const QString text =
+      mm >= 1.0 ? QString::asprintf("%g mm", mm) : QString::asprintf("%g \u00b5m", mm * 1000.0);
   p.drawText(QPointF(left.x(), left.y() - 8.0), text);
 }
 
@@ -330,7 +336,8 @@ void paintFingerForces(QPainter& p, const SceneContent& content, const ViewTrans
 }  // namespace
 
 bool armJoints(const SceneContent& content, int c, Vec2* elbow, Vec2* tip) {
-  if (c < 0 || c >= static_cast<int>(content.contacts.size()) || c >= static_cast<int>(content.armAngles.size()))
+  if (c < 0 || c >= static_cast<int>(content.contacts.size()) ||
+      c >= static_cast<int>(content.armAngles.size()))
     return false;
   try {
     const TwoLinkArm arm(content.arm, content.contacts[static_cast<std::size_t>(c)].base, content.elbowSign);
@@ -373,8 +380,8 @@ QRectF sceneWorldBounds(const SceneContent& content) {
   return QRectF(QPointF(x0, y0), QPointF(x1, y1));
 }
 
-void paintScene(QPainter& painter, const SceneContent& content, const ViewTransform& view, const QRectF& viewport,
-                const SceneLayers& layers) {
+void paintScene(QPainter& painter, const SceneContent& content, const ViewTransform& view,
+                const QRectF& viewport, const SceneLayers& layers) {
   painter.save();
   painter.setClipRect(viewport);
   painter.fillRect(viewport, Qt::white);

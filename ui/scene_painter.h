@@ -10,8 +10,8 @@
 namespace rheo::ui {
 
 /// Paints into the rectangle `viewport` (device pixels of the painter, white background included).
-void paintScene(QPainter& painter, const SceneContent& content, const ViewTransform& view, const QRectF& viewport,
-                const SceneLayers& layers = {});
+void paintScene(QPainter& painter, const SceneContent& content, const ViewTransform& view,
+                const QRectF& viewport, const SceneLayers& layers = {});
 
 /// World bounds (m) of everything the scene draws: mesh, outlines, targets, bases, arms.
 QRectF sceneWorldBounds(const SceneContent& content);

@@ -1,8 +1,8 @@
 #include "ui/scene_view.h"
 
 #include "ui/scenario_document.h"
-#include "ui/scene_painter.h"
 #include "ui/scenario_edits.h"
+#include "ui/scene_painter.h"
 
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -39,7 +39,8 @@ void SceneView::setContent(SceneContent content) {
 
 void SceneView::setState(const SceneState& state) {
   if (state.nodes.size() == content_.mesh.nodes.size()) content_.nodes = state.nodes;
-  content_.tension = state.tension.size() == content_.mesh.elements.size() ? state.tension : std::vector<double>{};
+  content_.tension =
+      state.tension.size() == content_.mesh.elements.size() ? state.tension : std::vector<double>{};
   if (state.armAngles.size() == content_.contacts.size()) content_.armAngles = state.armAngles;
   content_.fingers = state.fingers;
   content_.fingerSlip = state.fingerSlip;
@@ -158,7 +159,8 @@ int SceneView::handleAt(const QPointF& pos) const {
 }
 
 int SceneView::contactAt(const QPointF& pos) const {
-  const auto& nodes = content_.nodes.size() == content_.mesh.nodes.size() ? content_.nodes : content_.mesh.nodes;
+  const auto& nodes =
+      content_.nodes.size() == content_.mesh.nodes.size() ? content_.nodes : content_.mesh.nodes;
   int best = -1;
   double bestDistance = kPickRadius;
   for (std::size_t c = 0; c < content_.contacts.size(); ++c) {
@@ -241,9 +243,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* event) {
         emit actuatorMoved(dragIndex_, node, gestureId_);
       break;
     }
-    case Drag::Base:
-      emit baseMoved(dragIndex_, world + grabOffset_, gestureId_);
-      break;
+    case Drag::Base: emit baseMoved(dragIndex_, world + grabOffset_, gestureId_); break;
     case Drag::None: break;
   }
   lastPos_ = pos;
@@ -288,15 +288,16 @@ void SceneView::updateHover(const QPointF& pos) {
   }
   if (c >= 0) {
     const Contact& contact = content_.contacts[static_cast<std::size_t>(c)];
-    QToolTip::showText(mapToGlobal(pos.toPoint()),
-                       tr("Contact %1 at %2\u00b0 (node %3)\ntarget (%4, %5) mm%6\nclick: show its force; drag: move it")
-                           .arg(c)
-                           .arg(contact.angleDeg, 0, 'f', 1)
-                           .arg(contact.node)
-                           .arg(contact.target.x() * 1000.0, 0, 'f', 2)
-                           .arg(contact.target.y() * 1000.0, 0, 'f', 2)
-                           .arg(contact.reachable ? QString() : tr("\nUNREACHABLE by its arm")),
-                       this);
+    QToolTip::showText(
+        mapToGlobal(pos.toPoint()),
+        tr("Contact %1 at %2\u00b0 (node %3)\ntarget (%4, %5) mm%6\nclick: show its force; drag: move it")
+            .arg(c)
+            .arg(contact.angleDeg, 0, 'f', 1)
+            .arg(contact.node)
+            .arg(contact.target.x() * 1000.0, 0, 'f', 2)
+            .arg(contact.target.y() * 1000.0, 0, 'f', 2)
+            .arg(contact.reachable ? QString() : tr("\nUNREACHABLE by its arm")),
+        this);
   } else if (handleAt(pos) >= 0) {
     setCursor(Qt::SizeAllCursor);
     return;

@@ -84,7 +84,7 @@ private:
   SceneContent content_;
   SceneLayers layers_;
   ViewTransform view_;
-  bool autoFit_ = true;   // refit on resize until the user zooms or pans
+  bool autoFit_ = true;  // refit on resize until the user zooms or pans
   bool fitted_ = false;
   bool editingEnabled_ = true;
   Drag drag_ = Drag::None;

@@ -14,9 +14,7 @@ ScientificSpinBox::ScientificSpinBox(QWidget* parent) : QDoubleSpinBox(parent) {
   setMinimumWidth(110);
 }
 
-QString ScientificSpinBox::textFromValue(double value) const {
-  return QString::number(value, 'g', digits_);
-}
+QString ScientificSpinBox::textFromValue(double value) const { return QString::number(value, 'g', digits_); }
 
 QString ScientificSpinBox::stripAffixes(const QString& text) const {
   QString t = text;
@@ -35,7 +33,8 @@ QValidator::State ScientificSpinBox::validate(QString& input, int&) const {
   const QString t = stripAffixes(input);
   if (t.isEmpty()) return QValidator::Intermediate;
   for (QChar c : t)
-    if (!(c.isDigit() || c == u'.' || c == u'e' || c == u'E' || c == u'+' || c == u'-')) return QValidator::Invalid;
+    if (!(c.isDigit() || c == u'.' || c == u'e' || c == u'E' || c == u'+' || c == u'-'))
+      return QValidator::Invalid;
   bool ok = false;
   const double v = t.toDouble(&ok);
   if (!ok || !std::isfinite(v)) return QValidator::Intermediate;  // e.g. "1e" on the way to "1e-6"

@@ -18,7 +18,8 @@ QVector<QPointF> decimateMinMax(const QVector<QPointF>& points, double x0, doubl
   while (it != last) {
     const int bucket = static_cast<int>(std::clamp((it->x() - x0) / width, -1.0, double(buckets)));
     auto end = it;
-    while (end != last && static_cast<int>(std::clamp((end->x() - x0) / width, -1.0, double(buckets))) == bucket)
+    while (end != last &&
+           static_cast<int>(std::clamp((end->x() - x0) / width, -1.0, double(buckets))) == bucket)
       ++end;
     // [it, end) is one bucket: first, min, max, last in x order.
     auto lo = std::min_element(it, end, [](const QPointF& a, const QPointF& b) { return a.y() < b.y(); });

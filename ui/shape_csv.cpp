@@ -3,8 +3,8 @@
 #include "ui/shape_presets.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -65,7 +65,8 @@ std::vector<Vec2> parseShapePointsCsv(const std::string& text) {
     }
     points.emplace_back(x, y);
   }
-  if (points.size() < 3) throw std::runtime_error("a shape needs at least 3 points, found " + std::to_string(points.size()));
+  if (points.size() < 3)
+    throw std::runtime_error("a shape needs at least 3 points, found " + std::to_string(points.size()));
   return points;
 }
 

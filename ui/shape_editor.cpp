@@ -23,7 +23,22 @@ namespace rheo::ui {
 namespace {
 constexpr double kMm = 1e-3;  // the editor shows lengths in millimetres; the scenario keeps metres
 
-enum Field { kKind, kRadius, kA, kB, kExponent, kLobes, kAmplitude, kSquare, kDegree, kCx, kCy, kRot, kScale, kPoints };
+enum Field {
+  kKind,
+  kRadius,
+  kA,
+  kB,
+  kExponent,
+  kLobes,
+  kAmplitude,
+  kSquare,
+  kDegree,
+  kCx,
+  kCy,
+  kRot,
+  kScale,
+  kPoints
+};
 }  // namespace
 
 ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(role) {
@@ -34,7 +49,8 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   kind_ = new QComboBox(this);
   kind_->setObjectName(prefix + QStringLiteral("Kind"));
   for (ShapePreset preset : kAllShapePresets) kind_->addItem(presetName(preset), int(preset));
-  kind_->setToolTip(tr("Square: the paper's square, a closed degree-1 B-spline through (a,0), (0,a), (-a,0), (0,-a)"));
+  kind_->setToolTip(
+      tr("Square: the paper's square, a closed degree-1 B-spline through (a,0), (0,a), (-a,0), (0,-a)"));
   connect(kind_, &QComboBox::activated, this, [this](int index) {
     const auto preset = static_cast<ShapePreset>(kind_->itemData(index).toInt());
     emitEdit(convertToPreset(spec_, preset), tr("Change shape to %1").arg(presetName(preset)), -1);
@@ -76,13 +92,15 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   connect(add, &QPushButton::clicked, this, &ShapeEditor::addPoint);
   connect(remove, &QPushButton::clicked, this, &ShapeEditor::removePoint);
 
-  centerX_ = makeQuantityBox(this, prefix + QStringLiteral("CenterX"), QStringLiteral("mm"), -10000.0, 10000.0, 1.0,
-                             tr("Moves the shape"));
-  centerY_ = makeQuantityBox(this, prefix + QStringLiteral("CenterY"), QStringLiteral("mm"), -10000.0, 10000.0, 1.0,
-                             tr("Moves the shape"));
-  rotation_ = makeQuantityBox(this, prefix + QStringLiteral("Rotation"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
-                              tr("Rotates the shape counter-clockwise about the origin of its definition"));
-  scale_ = makeQuantityBox(this, prefix + QStringLiteral("Scale"), {}, 1e-3, 1e3, 0.05, tr("Scales the shape"));
+  centerX_ = makeQuantityBox(this, prefix + QStringLiteral("CenterX"), QStringLiteral("mm"), -10000.0,
+                             10000.0, 1.0, tr("Moves the shape"));
+  centerY_ = makeQuantityBox(this, prefix + QStringLiteral("CenterY"), QStringLiteral("mm"), -10000.0,
+                             10000.0, 1.0, tr("Moves the shape"));
+  rotation_ =
+      makeQuantityBox(this, prefix + QStringLiteral("Rotation"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
+                      tr("Rotates the shape counter-clockwise about the origin of its definition"));
+  scale_ =
+      makeQuantityBox(this, prefix + QStringLiteral("Scale"), {}, 1e-3, 1e3, 0.05, tr("Scales the shape"));
 
   const auto bind = [&](ScientificSpinBox* box, int field, const QString& what, auto&& apply) {
     connect(box, &QDoubleSpinBox::valueChanged, this, [this, field, what, apply, mergeId](double v) {
@@ -115,7 +133,8 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
     emitEdit(next, tr("Change B-spline degree"), mergeId(kDegree));
   });
 
-  auto* shapeBox = new QGroupBox(role == Role::Desired ? tr("Desired shape") : tr("Initial shape of the object"), this);
+  auto* shapeBox =
+      new QGroupBox(role == Role::Desired ? tr("Desired shape") : tr("Initial shape of the object"), this);
   form_ = new QFormLayout(shapeBox);
   form_->addRow(tr("Kind"), kind_);
   form_->addRow(tr("Radius"), radius_);
@@ -144,7 +163,8 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   warning_->setStyleSheet(QStringLiteral("color: #b00000; font-weight: bold;"));
   auto* match = new QPushButton(tr("Scale to the object's area"), this);
   match->setObjectName(prefix + QStringLiteral("MatchArea"));
-  match->setToolTip(tr("The paper's desired shapes keep the dough's area (it is incompressible in the plane)"));
+  match->setToolTip(
+      tr("The paper's desired shapes keep the dough's area (it is incompressible in the plane)"));
   match->setVisible(role == Role::Desired);
   connect(match, &QPushButton::clicked, this, &ShapeEditor::matchArea);
 
@@ -154,9 +174,9 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   exportButton->setToolTip(tr("The control points, or 72 points on the curve, as x_m,y_m"));
   connect(importButton, &QPushButton::clicked, this, [this] {
     QSettings settings;
-    const QString path = QFileDialog::getOpenFileName(this, tr("Import shape points"),
-                                                      settings.value(QStringLiteral("folders/shapes")).toString(),
-                                                      tr("CSV files (*.csv);;All files (*)"));
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Import shape points"), settings.value(QStringLiteral("folders/shapes")).toString(),
+        tr("CSV files (*.csv);;All files (*)"));
     if (path.isEmpty()) return;
     settings.setValue(QStringLiteral("folders/shapes"), QFileInfo(path).absolutePath());
     if (const QString error = importCsv(path); !error.isEmpty())
@@ -164,9 +184,9 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   });
   connect(exportButton, &QPushButton::clicked, this, [this] {
     QSettings settings;
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export shape points"),
-                                                      settings.value(QStringLiteral("folders/shapes")).toString(),
-                                                      tr("CSV files (*.csv)"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export shape points"), settings.value(QStringLiteral("folders/shapes")).toString(),
+        tr("CSV files (*.csv)"));
     if (path.isEmpty()) return;
     settings.setValue(QStringLiteral("folders/shapes"), QFileInfo(path).absolutePath());
     if (const QString error = exportCsv(path); !error.isEmpty())
@@ -254,11 +274,12 @@ void ShapeEditor::updateArea() {
                      .arg(objectArea_ * 1e6, 0, 'f', 1)
                      .arg(mismatch >= 0 ? QStringLiteral("+") : QString())
                      .arg(mismatch * 100.0, 0, 'f', 1));
-  warning_->setText(std::abs(mismatch) > kAreaWarningThreshold
-                        ? tr("The desired area differs from the object's by %1 %: the paper's shapes preserve "
-                             "area, so the object cannot take this shape exactly.")
-                              .arg(std::abs(mismatch) * 100.0, 0, 'f', 1)
-                        : QString());
+  warning_->setText(
+      std::abs(mismatch) > kAreaWarningThreshold
+          ? tr("The desired area differs from the object's by %1 %: the paper's shapes preserve "
+               "area, so the object cannot take this shape exactly.")
+                .arg(std::abs(mismatch) * 100.0, 0, 'f', 1)
+          : QString());
 }
 
 void ShapeEditor::addPoint() {
@@ -277,7 +298,8 @@ void ShapeEditor::addPoint() {
 
 void ShapeEditor::removePoint() {
   ShapeSpec next = spec_;
-  const std::size_t minimum = next.kind == ShapeKind::BSpline ? static_cast<std::size_t>(std::max(3, next.degree + 1)) : 3;
+  const std::size_t minimum =
+      next.kind == ShapeKind::BSpline ? static_cast<std::size_t>(std::max(3, next.degree + 1)) : 3;
   if (next.points.size() <= minimum) return;
   const double area = polygonArea(next.points);
   std::size_t best = 0;

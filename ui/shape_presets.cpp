@@ -38,7 +38,8 @@ ShapePreset presetOf(const ShapeSpec& spec) {
     case ShapeKind::Superellipse: return ShapePreset::Superellipse;
     case ShapeKind::Star: return ShapePreset::Star;
     case ShapeKind::Polygon: return ShapePreset::Polygon;
-    case ShapeKind::BSpline: return squareHalfDiagonal(spec) > 0.0 ? ShapePreset::Square : ShapePreset::BSpline;
+    case ShapeKind::BSpline:
+      return squareHalfDiagonal(spec) > 0.0 ? ShapePreset::Square : ShapePreset::BSpline;
   }
   return ShapePreset::Circle;
 }

@@ -10,10 +10,9 @@ namespace rheo::ui {
 
 enum class ShapePreset { Circle, Ellipse, Square, Superellipse, Star, Polygon, BSpline };
 
-inline constexpr ShapePreset kAllShapePresets[] = {ShapePreset::Circle,       ShapePreset::Ellipse,
-                                                   ShapePreset::Square,       ShapePreset::Superellipse,
-                                                   ShapePreset::Star,         ShapePreset::Polygon,
-                                                   ShapePreset::BSpline};
+inline constexpr ShapePreset kAllShapePresets[] = {
+    ShapePreset::Circle, ShapePreset::Ellipse, ShapePreset::Square, ShapePreset::Superellipse,
+    ShapePreset::Star,   ShapePreset::Polygon, ShapePreset::BSpline};
 
 QString presetName(ShapePreset preset);
 /// Which preset a spec shows as: a degree-1 B-spline through (a,0), (0,a), (-a,0), (0,-a) is the square.

@@ -18,7 +18,8 @@ SimulationController::SimulationController(QObject* parent) : QObject(parent) {
 
 SimulationController::~SimulationController() {
   // Stop the worker's timer in its own thread (waits for a slice in progress), then end the thread.
-  QMetaObject::invokeMethod(worker_, [w = worker_] { w->shutdown(); }, Qt::BlockingQueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_] { w->shutdown(); }, Qt::BlockingQueuedConnection);
   thread_.quit();
   thread_.wait();
   delete worker_;
@@ -39,7 +40,9 @@ void SimulationController::loadRecorded(const Scenario& scenario, std::shared_pt
   const quint64 command = nextCommand();
   QMetaObject::invokeMethod(
       worker_,
-      [w = worker_, scenario, run = std::move(run), generation, command] { w->loadRecorded(scenario, run, generation, command); },
+      [w = worker_, scenario, run = std::move(run), generation, command] {
+        w->loadRecorded(scenario, run, generation, command);
+      },
       Qt::QueuedConnection);
   awaitingLoad_ = true;
   setState(State::Empty);
@@ -80,14 +83,16 @@ void SimulationController::runTo(double t) {
     return;
   }
   const quint64 command = nextCommand();
-  QMetaObject::invokeMethod(worker_, [w = worker_, t, command] { w->play(t, command); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, t, command] { w->play(t, command); }, Qt::QueuedConnection);
   setState(State::Running);
 }
 
 void SimulationController::pause() {
   worker_->requestStop();  // thread-safe: ends the slice in progress at its next sample
   const quint64 command = nextCommand();
-  QMetaObject::invokeMethod(worker_, [w = worker_, command] { w->pause(command); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, command] { w->pause(command); }, Qt::QueuedConnection);
   if (state_ == State::Running) setState(time() > 0.0 ? State::Paused : State::Ready);
 }
 
@@ -95,14 +100,15 @@ void SimulationController::step() {
   if (!canAdvance()) return;
   const quint64 command = nextCommand();
   const double duration = stepDuration();
-  QMetaObject::invokeMethod(worker_, [w = worker_, duration, command] { w->step(duration, command); },
-                            Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, duration, command] { w->step(duration, command); }, Qt::QueuedConnection);
   if (state_ == State::Running) setState(State::Paused);
 }
 
 void SimulationController::setSpeed(double factor) {
   speed_ = factor;
-  QMetaObject::invokeMethod(worker_, [w = worker_, factor] { w->setSpeed(factor); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, factor] { w->setSpeed(factor); }, Qt::QueuedConnection);
 }
 
 double SimulationController::stepDuration() const {
@@ -128,7 +134,8 @@ void SimulationController::onProgress(const RunProgressPtr& progress) {
   const bool firstOfGeneration = awaitingLoad_;
   awaitingLoad_ = false;
   snapshot_ = progress->snapshot;
-  recording_.samples.insert(recording_.samples.end(), progress->newSamples.begin(), progress->newSamples.end());
+  recording_.samples.insert(recording_.samples.end(), progress->newSamples.begin(),
+                            progress->newSamples.end());
   recording_.frames.insert(recording_.frames.end(), progress->newFrames.begin(), progress->newFrames.end());
   realTimeFactor_ = progress->realTimeFactor;
   wallSeconds_ = progress->wallSeconds;
@@ -139,10 +146,14 @@ void SimulationController::onProgress(const RunProgressPtr& progress) {
   const bool current = progress->commandSerial >= commandSerial_;
   if (current || (firstOfGeneration && state_ == State::Empty)) {
     State next;
-    if (progress->status == RunStatus::Finished) next = State::Finished;
-    else if (progress->status == RunStatus::Diverged || progress->status == RunStatus::Error) next = State::Failed;
-    else if (progress->running) next = State::Running;
-    else next = snapshot_.t > 0.0 ? State::Paused : State::Ready;
+    if (progress->status == RunStatus::Finished)
+      next = State::Finished;
+    else if (progress->status == RunStatus::Diverged || progress->status == RunStatus::Error)
+      next = State::Failed;
+    else if (progress->running)
+      next = State::Running;
+    else
+      next = snapshot_.t > 0.0 ? State::Paused : State::Ready;
     setState(next);
   }
   if (firstOfGeneration) emit loaded();

@@ -13,7 +13,9 @@ namespace {
 constexpr double kSliceWallSeconds = 0.03;  // s of wall time one slice should take
 constexpr double kPostIntervalMs = 33.0;    // ms, at most ~30 progress posts a second
 constexpr int kPacedTickMs = 15;            // ms between slices at a finite speed
-bool isTerminal(RunStatus s) { return s == RunStatus::Finished || s == RunStatus::Diverged || s == RunStatus::Error; }
+bool isTerminal(RunStatus s) {
+  return s == RunStatus::Finished || s == RunStatus::Diverged || s == RunStatus::Error;
+}
 }  // namespace
 
 SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<Simulation>& simulation,
@@ -25,7 +27,9 @@ SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<
   sincePost_.start();
 }
 
-double SimulationWorker::endTime() const { return simulation_ ? simulation_->scenario().integrator.tEnd : 0.0; }
+double SimulationWorker::endTime() const {
+  return simulation_ ? simulation_->scenario().integrator.tEnd : 0.0;
+}
 
 void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint64 command) {
   // A drag queues a load per mouse move; building all of them would lag behind. Only the newest
@@ -168,8 +172,8 @@ RunStatus SimulationWorker::advance(double target) {
   history_.emplace_back(w1, simulation_->time());
   while (history_.size() > 2 && history_.front().first < w1 - 1.0) history_.pop_front();
   if (history_.size() >= 2 && history_.back().first - history_.front().first > 0.05) {
-    realTimeFactor_ = (history_.back().second - history_.front().second) /
-                      (history_.back().first - history_.front().first);
+    realTimeFactor_ =
+        (history_.back().second - history_.front().second) / (history_.back().first - history_.front().first);
   } else if (advanced > 0.0) {
     realTimeFactor_ = advanced / spent;
   }

@@ -25,13 +25,16 @@ public:
 
   void load(const Scenario& scenario, quint64 generation, quint64 command);
   /// A finished run from a recording (crash recovery): built here like any run, never advanced.
-  void loadRecorded(const Scenario& scenario, const std::shared_ptr<const RecordedRun>& run, quint64 generation,
-                    quint64 command);
+  void loadRecorded(const Scenario& scenario, const std::shared_ptr<const RecordedRun>& run,
+                    quint64 generation, quint64 command);
   /// Advances until `until` (s; infinity: the end time) at the current speed.
   void play(double until, quint64 command);
   void pause(quint64 command);
   void step(double duration, quint64 command);
-  void setSpeed(double factor) { speed_ = factor; restartPacing(); }
+  void setSpeed(double factor) {
+    speed_ = factor;
+    restartPacing();
+  }
   void shutdown();
   /// Thread-safe: makes an advanceTo in progress return at its next sample (pause within a sample).
   void requestStop();
@@ -58,7 +61,7 @@ private:
 
   std::mutex& mutex_;
   const std::atomic<quint64>& latestGeneration_;  // the controller's newest load: older ones are skipped
-  std::shared_ptr<Simulation>& simulation_;  // owned here in effect; shared with the controller's lock
+  std::shared_ptr<Simulation>& simulation_;       // owned here in effect; shared with the controller's lock
   std::mutex advancingMutex_;
   Simulation* advancing_ = nullptr;  // set while advanceTo runs, for requestStop() from the GUI thread
   quint64 generation_ = 0;

@@ -14,9 +14,9 @@ QColor mix(const QColor& a, const QColor& b, double t) {
 }  // namespace
 
 QColor tensionColor(double tension, double range) {
-  static const QColor compression(33, 102, 172);  // blue
-  static const QColor neutral(200, 200, 200);     // light grey, still visible on white
-  static const QColor stretched(178, 24, 43);     // red
+  static const QColor compression(33, 102, 172);            // blue
+  static const QColor neutral(200, 200, 200);               // light grey, still visible on white
+  static const QColor stretched(178, 24, 43);               // red
   if (!std::isfinite(tension)) return QColor(255, 0, 255);  // magenta: a broken state is obvious
   const double u = std::clamp(tension / std::max(range, 1e-300), -1.0, 1.0);
   return u >= 0.0 ? mix(neutral, stretched, u) : mix(neutral, compression, -u);

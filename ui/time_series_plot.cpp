@@ -23,7 +23,7 @@ namespace rheo::ui {
 
 namespace {
 // Earlier runs get these colours in turn (Tableau 10 without the current run's blue).
-const QColor kRunPalette[] = {QColor(255, 127, 14), QColor(44, 160, 44),  QColor(148, 103, 189),
+const QColor kRunPalette[] = {QColor(255, 127, 14), QColor(44, 160, 44),   QColor(148, 103, 189),
                               QColor(140, 86, 75),  QColor(227, 119, 194), QColor(127, 127, 127),
                               QColor(188, 189, 34), QColor(23, 190, 207)};
 constexpr int kMaxArchivedRuns = 8;
@@ -501,7 +501,9 @@ void TimeSeriesPlot::resizeEvent(QResizeEvent* event) {
 void TimeSeriesPlot::drawForeground(QPainter* painter, const QRectF& rect) {
   QChartView::drawForeground(painter, rect);
   const QRectF area = chart()->mapRectToScene(chart()->plotArea());
-  const auto xOf = [&](double t) { return chart()->mapToScene(chart()->mapToPosition(QPointF(t, 1.0), anchor_)).x(); };
+  const auto xOf = [&](double t) {
+    return chart()->mapToScene(chart()->mapToPosition(QPointF(t, 1.0), anchor_)).x();
+  };
   painter->save();
   if (cursorTime_) {
     const double x = xOf(*cursorTime_);

@@ -2,8 +2,9 @@
 // A live time-series plot (Qt Charts): the current run's traces, earlier runs kept as overlaid,
 // dashed traces, a linear or logarithmic y axis, rubber-band zoom (left drag), pan (middle or
 // Shift+left drag), wheel zoom about the cursor, autoscale (double-click, A key, context menu), a
-// hover read-out, a cursor line that follows the replay and Ctrl+click to seek the replay. Each trace keeps its full data; what
-// is displayed is decimated to the plot's width (series_decimation.h), exports use the full data.
+// hover read-out, a cursor line that follows the replay and Ctrl+click to seek the replay. Each trace keeps
+// its full data; what is displayed is decimated to the plot's width (series_decimation.h), exports use the
+// full data.
 #include <QChartView>
 #include <QLineSeries>
 #include <QPointF>
@@ -108,7 +109,8 @@ private:
   QVector<QPointF> forDisplay(const QVector<QPointF>& data) const;
   void applyAutoscale();
   double logFloor() const;
-  template <class Paint> bool renderWith(Paint&& paint);
+  template <class Paint>
+  bool renderWith(Paint&& paint);
 
   QString yTitle_;
   bool allowLog_ = false;

@@ -28,8 +28,8 @@ Result runCli(const QStringList& args) {
   QProcess p;
   p.start(cli(), args);
   p.waitForFinished(600000);
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-          QString::fromUtf8(p.readAllStandardError())};
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
+          QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
 }
 
 QStringList readLines(const QString& path) {
@@ -93,8 +93,8 @@ private slots:
     QFile summaryFile(out.filePath("summary.json"));
     QVERIFY(summaryFile.open(QIODevice::ReadOnly));
     const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
-    for (const char* key : {"scenario", "status", "message", "t_end_s", "steps", "wall_s", "final_rms_error_m",
-                            "final_area_error_m2", "peak_force_N"})
+    for (const char* key : {"scenario", "status", "message", "t_end_s", "steps", "wall_s",
+                            "final_rms_error_m", "final_area_error_m2", "peak_force_N"})
       QVERIFY2(summary.contains(key), key);
     QCOMPARE(summary["status"].toString(), QString("ok"));
     QCOMPARE(summary["t_end_s"].toDouble(), 1.0);
@@ -104,7 +104,8 @@ private slots:
   }
 
   void validateAcceptsEveryBundledScenario() {
-    const QStringList files = QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios")).entryList({"*.json"});
+    const QStringList files =
+        QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios")).entryList({"*.json"});
     QVERIFY(files.size() >= 13);
     for (const QString& f : files) {
       const Result r = runCli({"validate", scenarioPath(f)});
@@ -119,28 +120,34 @@ private slots:
     QTest::newRow("not JSON") << QByteArray("{ this is not json") << "";
     QTest::newRow("empty file") << QByteArray("") << "";
     QTest::newRow("missing format") << QByteArray(R"({"version": 1})") << "format";
-    QTest::newRow("other version") << QByteArray(R"({"format": "rheoshape-scenario", "version": 7})") << "version";
+    QTest::newRow("other version") << QByteArray(R"({"format": "rheoshape-scenario", "version": 7})")
+                                   << "version";
     QTest::newRow("wrong type") << head + R"("material": {"plant": {"k1_N_per_m": "stiff"}}})"
                                 << "material.plant.k1_N_per_m";
     QTest::newRow("infinite number") << head + R"("material": {"plant": {"c1_Ns_per_m": 1e999}}})"
                                      << "material.plant.c1_Ns_per_m";
     QTest::newRow("negative mass") << head + R"("material": {"plant": {"node_mass_kg": -0.006}}})"
                                    << "material.plant.node_mass_kg";
-    QTest::newRow("zero-area shape") << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.01,0],[0.02,0]]}})"
-                                     << "target";
+    QTest::newRow("zero-area shape")
+        << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.01,0],[0.02,0]]}})"
+        << "target";
     QTest::newRow("self-intersecting curve")
-        << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.05,0.05],[0.05,0],[0,0.05]]}})" << "target";
+        << head + R"("target": {"kind": "polygon", "points_m": [[0,0],[0.05,0.05],[0.05,0],[0,0.05]]}})"
+        << "target";
     QTest::newRow("more actuators than boundary nodes") << head + R"("actuators": {"count": 80}})"
                                                         << "actuators.count";
-    QTest::newRow("unknown key") << head + R"("controler": {}})" << "controler";
-    QTest::newRow("unreachable target") << head + R"("actuators": {"base_radius_m": 0.5}})" << "actuators";
+    QTest::newRow("unknown key") << head + R"("controler": {}})"
+                                 << "controler";
+    QTest::newRow("unreachable target") << head + R"("actuators": {"base_radius_m": 0.5}})"
+                                        << "actuators";
   }
   void badScenarioIsRefusedNamingTheField() {
     QFETCH(QByteArray, json);
     QFETCH(QString, field);
     QTemporaryDir dir;
     const QString path = writeScenario(dir, "bad.json", json);
-    for (const QStringList& args : {QStringList{"validate", path}, QStringList{"run", path, "--out", dir.filePath("o")}}) {
+    for (const QStringList& args :
+         {QStringList{"validate", path}, QStringList{"run", path, "--out", dir.filePath("o")}}) {
       const Result r = runCli(args);
       QVERIFY2(r.exitCode == 2, qPrintable(QString("exit %1, stderr: %2").arg(r.exitCode).arg(r.err)));
       QVERIFY2(r.err.contains(field), qPrintable("stderr does not name '" + field + "': " + r.err));
@@ -164,7 +171,9 @@ private slots:
     QCOMPARE(summary["nodes"].toInt(), 145);
     QCOMPARE(summary["elements"].toInt(), 360);
     // A mesh file with a bad index is refused naming it.
-    writeScenario(dir, "disc.json", R"({"nodes": [[0,0],[0.01,0],[0,0.01]], "elements": [[0,1],[1,7],[2,0]], "boundary": [0,1,2]})");
+    writeScenario(
+        dir, "disc.json",
+        R"({"nodes": [[0,0],[0.01,0],[0,0.01]], "elements": [[0,1],[1,7],[2,0]], "boundary": [0,1,2]})");
     const Result bad = runCli({"validate", path});
     QCOMPARE(bad.exitCode, 2);
     QVERIFY2(bad.err.contains("elements[1]"), qPrintable(bad.err));

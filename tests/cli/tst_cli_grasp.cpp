@@ -27,8 +27,9 @@ private slots:
     QTemporaryDir out;
     QVERIFY(out.isValid());
     QProcess p;
-    p.start(cli(), {"run", QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set2-shape-off.json"), "--out",
-                    out.path()});
+    p.start(cli(),
+            {"run", QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set2-shape-off.json"),
+             "--out", out.path()});
     QVERIFY(p.waitForFinished(600000));
     QVERIFY2(p.exitCode() == 0, qPrintable(QString::fromUtf8(p.readAllStandardError())));
     const QStringList grasp = readLines(out.filePath("grasp.csv"));

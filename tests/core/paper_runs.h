@@ -9,7 +9,8 @@
 namespace paper_runs {
 
 inline rheo::Scenario bundled(const QString& name) {
-  return rheo::loadScenario((QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
+  return rheo::loadScenario(
+      (QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name).toStdString());
 }
 
 // First time after which the RMS error stays below the threshold to the end of the run, s

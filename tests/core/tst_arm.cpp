@@ -266,8 +266,8 @@ private slots:
     const ArmParameters p = armByIndex(armIndex);
     const TwoLinkArm arm(p, kBase, elbowSign);
     const double inner = std::abs(p.l1 - p.l2), outer = p.l1 + p.l2;
-    const double radius = radiusFraction > 1.0 ? outer * radiusFraction
-                                               : inner + radiusFraction * (outer - inner);
+    const double radius =
+        radiusFraction > 1.0 ? outer * radiusFraction : inner + radiusFraction * (outer - inner);
     const Vec2 target = kBase + radius * Vec2(std::cos(angle), std::sin(angle));
     const std::optional<Vec2> q = arm.inverseKinematics(target);
     QVERIFY(q.has_value());
@@ -360,7 +360,7 @@ private slots:
     State s{Vec2(q1, q2), Vec2(qd1, qd2)};
     const double energy0 = arm.kineticEnergy(s.q, s.qd);
     const double momentum0 = (arm.massMatrix(s.q) * s.qd)(0);
-    const double dt = 1e-4;  // s
+    const double dt = 1e-4;   // s
     const int steps = 20000;  // 2 s
     double worstEnergy = 0.0, worstMomentum = 0.0;
     double q2Min = s.q(1), q2Max = s.q(1);

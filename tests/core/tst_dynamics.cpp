@@ -123,7 +123,11 @@ private slots:
         if (err > worst) worst = err, worstRow = row, worstCol = col;
       }
     }
-    QVERIFY2(worst < 2e-3, qPrintable(QString("worst relative error %1 at (%2, %3): analytic %4").arg(worst).arg(worstRow).arg(worstCol).arg(Jd(worstRow, worstCol))));
+    QVERIFY2(worst < 2e-3, qPrintable(QString("worst relative error %1 at (%2, %3): analytic %4")
+                                          .arg(worst)
+                                          .arg(worstRow)
+                                          .arg(worstCol)
+                                          .arg(Jd(worstRow, worstCol))));
   }
 
   // A second call into the same matrix refills the values in place; it must equal a fresh assembly.
@@ -156,7 +160,8 @@ private slots:
     // order of 3e-3; the last two use a second Jacobian at new values, refactored, then from scratch.
     SparseMatrix J2;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 4).data(), J2), 0);
-    const std::pair<double, const SparseMatrix*> setups[] = {{1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}};
+    const std::pair<double, const SparseMatrix*> setups[] = {
+        {1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}};
     for (const auto& [gamma, jacobian] : setups) {
       SparseMatrix I(dyn.size(), dyn.size());
       I.setIdentity();
@@ -174,7 +179,10 @@ private slots:
       const double residual = (A * d - r).norm() / r.norm();
       const double referenceResidual = (A * reference - r).norm() / r.norm();
       QVERIFY2(residual < std::max(10.0 * referenceResidual, 1e-13),
-               qPrintable(QString("gamma %1: relative residual %2, whole-matrix LU %3").arg(gamma).arg(residual).arg(referenceResidual)));
+               qPrintable(QString("gamma %1: relative residual %2, whole-matrix LU %3")
+                              .arg(gamma)
+                              .arg(residual)
+                              .arg(referenceResidual)));
     }
   }
 
@@ -234,9 +242,14 @@ private slots:
           const double slope = (after[i] - before[i]) / (2 * dt);
           const double rate = p.rate(static_cast<int>(j), t);
           // The quotient's own round-off: a few ulps of the values over 2 dt.
-          const double roundOff = 8 * std::numeric_limits<double>::epsilon() * std::max(std::abs(after[i]), std::abs(before[i])) / (2 * dt);
+          const double roundOff = 8 * std::numeric_limits<double>::epsilon() *
+                                  std::max(std::abs(after[i]), std::abs(before[i])) / (2 * dt);
           QVERIFY2(std::abs(rate - slope) <= 1e-4 * std::abs(slope) + roundOff + 1e-12,
-                   qPrintable(QString("component %1 at t = %2: rate %3, difference quotient %4").arg(i).arg(t).arg(rate).arg(slope)));
+                   qPrintable(QString("component %1 at t = %2: rate %3, difference quotient %4")
+                                  .arg(i)
+                                  .arg(t)
+                                  .arg(rate)
+                                  .arg(slope)));
         }
         ++checked;
       }
@@ -260,7 +273,8 @@ private slots:
     for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
     QVERIFY2(worst < 1e-9, qPrintable(QString("nodes differ by %1 m").arg(worst)));
     QCOMPARE(reduced.recording().samples.size(), full.recording().samples.size());
-    const double rmsA = reduced.recording().samples.back().rmsError, rmsB = full.recording().samples.back().rmsError;
+    const double rmsA = reduced.recording().samples.back().rmsError,
+                 rmsB = full.recording().samples.back().rmsError;
     QVERIFY(std::abs(rmsA - rmsB) < 1e-9);
   }
 };

@@ -45,7 +45,7 @@ private slots:
   void paperNumbers() {
     const Material m;
     QCOMPARE(m.nodeMass, 0.006);
-    QVERIFY(std::abs(m.viscous() - 1634.6667) < 1e-3);     // c1 c2 / (c1 + c2), N s/m
+    QVERIFY(std::abs(m.viscous() - 1634.6667) < 1e-3);      // c1 c2 / (c1 + c2), N s/m
     QVERIFY(std::abs(m.relaxationTime() - 15.991) < 1e-3);  // (c1 + c2) / k1, s
     QVERIFY(std::abs(m.creepTime() - 5.3304) < 1e-3);       // c1 / k1, s
   }
@@ -84,7 +84,8 @@ private slots:
     for (double tEnd : {1.0, 5.0, 20.0}) {
       const auto y = integrateUnderTension(m, {L0, 0.0}, tEnd, 1e-3, [T](double) { return T; });
       const double expected = L0 + T / m.k1 * (1 - std::exp(-tEnd * m.k1 / m.c1)) + T * tEnd / m.c2;
-      QVERIFY2(std::abs(y.L - expected) < 1e-12, qPrintable(QString("t=%1 err=%2").arg(tEnd).arg(y.L - expected)));
+      QVERIFY2(std::abs(y.L - expected) < 1e-12,
+               qPrintable(QString("t=%1 err=%2").arg(tEnd).arg(y.L - expected)));
       QVERIFY(std::abs(y.s - T / m.k1 * (1 - std::exp(-tEnd * m.k1 / m.c1))) < 1e-12);
     }
   }
@@ -98,7 +99,7 @@ private slots:
     const double residual = y.L - L0;
     QVERIFY2(std::abs(residual - T * t1 / m.c2) < 1e-6, qPrintable(QString::number(residual)));
     QVERIFY(residual > 0.5 * T * t1 / m.c2);  // the object keeps part of its deformation
-    QVERIFY(std::abs(y.s) < 1e-7);             // the elastic part has recovered
+    QVERIFY(std::abs(y.s) < 1e-7);            // the elastic part has recovered
   }
 
   void jacobianAgainstFiniteDifferences_data() {
@@ -116,7 +117,8 @@ private slots:
     auto force = [&](const Eigen::Vector2d& d, const Eigen::Vector2d& w, double s) {
       const auto k = rheo::elementKinematics(Eigen::Vector2d::Zero(), d, Eigen::Vector2d::Zero(), w);
       return Eigen::Vector3d((rheo::elementTension(m, k.rate, s) * k.e).x(),
-                             (rheo::elementTension(m, k.rate, s) * k.e).y(), rheo::elementStretchRate(m, k.rate, s));
+                             (rheo::elementTension(m, k.rate, s) * k.e).y(),
+                             rheo::elementStretchRate(m, k.rate, s));
     };
     const Eigen::Vector2d d = zj - zi, w = vj - vi;
     const auto J = rheo::elementJacobian(m, rheo::elementKinematics(zi, zj, vi, vj), stretch);

@@ -56,8 +56,10 @@ private slots:
     QVERIFY(off->status() == RunStatus::Finished);
     QVERIFY(on->status() == RunStatus::Finished);
     QVERIFY(onFriction->status() == RunStatus::Finished);
-    QVERIFY(off->scenario().gripper.pad == PadType::Friction && on->scenario().gripper.pad == PadType::Attached);
-    QVERIFY(onFriction->scenario().gripper.pad == PadType::Friction && onFriction->scenario().gripper.shapeControl);
+    QVERIFY(off->scenario().gripper.pad == PadType::Friction &&
+            on->scenario().gripper.pad == PadType::Attached);
+    QVERIFY(onFriction->scenario().gripper.pad == PadType::Friction &&
+            onFriction->scenario().gripper.shapeControl);
     qInfo("shape error at 10 s: off %.4g m, on (attached pads) %.4g m, on (friction pads) %.4g m",
           off->recording().samples.back().rmsError, on->recording().samples.back().rmsError,
           onFriction->recording().samples.back().rmsError);
@@ -72,17 +74,20 @@ private slots:
 
   void formulaGripHolds() {
     QVERIFY2(!off->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo off");
-    QVERIFY2(!onFriction->statistics().slipped, "1.78 N per finger must carry the weight with the shape servo on");
+    QVERIFY2(!onFriction->statistics().slipped,
+             "1.78 N per finger must carry the weight with the shape servo on");
     // The weight was really on the fingertips: each transmitted M g / 3 of friction during the carry.
     const double W = off->objectMass() * off->scenario().gripper.gravity / 3.0;
     bool carried = false;
     for (const Sample& s : off->recording().samples)
       if (std::abs(s.t - 5.0) < 1e-9)
-        for (const FingerSample& f : s.fingers) carried = std::abs(f.tangential - W) < 0.05 * W && std::abs(f.normal - 1.78) < 1e-9;
+        for (const FingerSample& f : s.fingers)
+          carried = std::abs(f.tangential - W) < 0.05 * W && std::abs(f.normal - 1.78) < 1e-9;
     QVERIFY(carried);
     // And the object arrived: its centroid at the place position.
     const Eigen::Vector3d pose = off->recording().samples.back().pose;
-    QVERIFY2((pose.head<2>() - off->scenario().gripper.placePosition).norm() < 1e-3, "the object was not carried to the place");
+    QVERIFY2((pose.head<2>() - off->scenario().gripper.placePosition).norm() < 1e-3,
+             "the object was not carried to the place");
   }
 
   // 0.8 f_n: mu N = 0.8 M g / 3 is used up by the weight when the lift has put 80 % of it on the
@@ -108,7 +113,8 @@ private slots:
     }
     const GripperSchedule schedule(s.gripper);
     const double expected = schedule.start(GripPhase::Lift) + lo * s.gripper.liftTime;
-    qInfo("0.8 f_n: first slip at %.4f s (finger %d), expected %.4f s", st.firstSlipTime, st.firstSlipFinger, expected);
+    qInfo("0.8 f_n: first slip at %.4f s (finger %d), expected %.4f s", st.firstSlipTime, st.firstSlipFinger,
+          expected);
     QVERIFY(std::abs(st.firstSlipTime - expected) <= 2.0 * s.gripper.macroStep);
     QVERIFY(st.firstSlipFinger >= 0 && st.firstSlipFinger < 3);
     // The recording says so too: the first sample after the slip marks that finger as slipping.
@@ -150,9 +156,11 @@ private slots:
     for (const PickAndPlaceEngine* e : {off.get(), on.get()}) {
       const GraspStatistics& st = e->statistics();
       const double tol = e->scenario().gripper.penetrationTolerance;
-      qInfo("penetration maxima: finger-dough %.3g m (t = %.3f s), finger-wall %.3g m, finger-finger %.3g m, dough-wall %.3g m",
-            st.maxFingerDoughPenetration, st.maxFingerDoughPenetrationTime, st.maxFingerWallPenetration,
-            st.maxFingerFingerPenetration, st.maxDoughWallPenetration);
+      qInfo(
+          "penetration maxima: finger-dough %.3g m (t = %.3f s), finger-wall %.3g m, finger-finger %.3g m, "
+          "dough-wall %.3g m",
+          st.maxFingerDoughPenetration, st.maxFingerDoughPenetrationTime, st.maxFingerWallPenetration,
+          st.maxFingerFingerPenetration, st.maxDoughWallPenetration);
       QVERIFY(st.maxFingerDoughPenetration <= tol);
       QVERIFY(st.maxFingerWallPenetration <= tol);
       QVERIFY(st.maxFingerFingerPenetration <= tol);
@@ -164,7 +172,8 @@ private slots:
     // Off: the dough creeps under the constant squeeze, so the error grows through the hold.
     const double times[] = {2.5, 4.0, 5.5, 7.0, 8.5};
     for (size_t k = 1; k < std::size(times); ++k) QVERIFY(rmsAt(*off, times[k]) > rmsAt(*off, times[k - 1]));
-    const double offEnd = off->recording().samples.back().rmsError, onEnd = on->recording().samples.back().rmsError;
+    const double offEnd = off->recording().samples.back().rmsError,
+                 onEnd = on->recording().samples.back().rmsError;
     QVERIFY(offEnd > 1e-3);
     // On (attached pads): the servo holds the contacts on the original shape carried with the hand.
     QVERIFY2(5.0 * onEnd <= offEnd, qPrintable(QString("on %1 m, off %2 m").arg(onEnd).arg(offEnd)));
@@ -228,7 +237,8 @@ private slots:
     QVERIFY(snap.fingers[0].position.x() + r <= inner + s.gripper.penetrationTolerance);
     QVERIFY(snap.fingers[0].position.x() + r > inner - 1e-4);  // it stopped at the wall, not before
     for (int f : {1, 2})
-      QVERIFY(std::abs((snap.fingers[f].position - s.gripper.placePosition).norm() - s.gripper.openRadius) < 1e-9);
+      QVERIFY(std::abs((snap.fingers[f].position - s.gripper.placePosition).norm() - s.gripper.openRadius) <
+              1e-9);
   }
 
   // Fingers so large that they meet each other before the object (at slide position 2 r / sqrt(3)):
@@ -246,8 +256,10 @@ private slots:
     QVERIFY(e.statistics().maxFingerFingerPenetration <= s.gripper.penetrationTolerance);
     const Snapshot snap = e.snapshot();
     for (int a = 0; a < 3; ++a) {
-      QVERIFY((snap.fingers[a].position - snap.fingers[(a + 1) % 3].position).norm() >= 2 * r - s.gripper.penetrationTolerance);
-      QVERIFY(std::abs((snap.fingers[a].position - s.gripper.pickPosition).norm() - 2 * r / std::sqrt(3.0)) < 1e-4);
+      QVERIFY((snap.fingers[a].position - snap.fingers[(a + 1) % 3].position).norm() >=
+              2 * r - s.gripper.penetrationTolerance);
+      QVERIFY(std::abs((snap.fingers[a].position - s.gripper.pickPosition).norm() - 2 * r / std::sqrt(3.0)) <
+              1e-4);
       QCOMPARE(snap.fingers[a].normal, 0.0);
     }
   }
@@ -293,7 +305,8 @@ private slots:
     QCOMPARE(sc.start(GripPhase::Close), 0.5);
     QCOMPARE(sc.start(GripPhase::Carry), 3.5);
     QCOMPARE(sc.start(GripPhase::Rest), 9.5);
-    QVERIFY(sc.phase(3.49) == GripPhase::Lift && sc.phase(3.5) == GripPhase::Carry && sc.phase(9.9) == GripPhase::Rest);
+    QVERIFY(sc.phase(3.49) == GripPhase::Lift && sc.phase(3.5) == GripPhase::Carry &&
+            sc.phase(9.9) == GripPhase::Rest);
     QCOMPARE(sc.gripShare(1.0), 0.0);
     QVERIFY(std::abs(sc.gripShare(2.0) - 0.5) < 1e-15);  // s(1/2) = 1/2
     QCOMPARE(sc.gripShare(5.0), 1.0);

@@ -145,10 +145,12 @@ private slots:
     const double t = angleDeg * kPi / 180.0;
     const std::vector<Vec2> contact = {Vec2(0.04 * std::cos(t), 0.04 * std::sin(t))};
     const rheo::PlanResult plan = rheo::planTargets(contact, *ellipse);
-    QVERIFY2(periodicDistance(plan.sigma[0], sigma) < 1e-10, qPrintable(QString::number(plan.sigma[0], 'g', 17)));
+    QVERIFY2(periodicDistance(plan.sigma[0], sigma) < 1e-10,
+             qPrintable(QString::number(plan.sigma[0], 'g', 17)));
     // The same contacts inside the 36-point plan.
     const rheo::PlanResult all = rheo::planTargets(contactsOnCircle(36, 0.04), *ellipse);
-    QVERIFY(periodicDistance(all.sigma[static_cast<std::size_t>(std::lround(angleDeg / 10.0))], sigma) < 1e-10);
+    QVERIFY(periodicDistance(all.sigma[static_cast<std::size_t>(std::lround(angleDeg / 10.0))], sigma) <
+            1e-10);
   }
 
   void squareTargetsLieOnEdgesAwayFromCorners() {
@@ -208,7 +210,8 @@ private slots:
     rheo::PlannerOptions options;
     options.seedSamples = seedSamples;
     const rheo::PlanResult plan = rheo::planTargets({contact}, *square, options);
-    QVERIFY2(periodicDistance(plan.sigma[0], sigma) < 1e-9, qPrintable(QString::number(plan.sigma[0], 'g', 17)));
+    QVERIFY2(periodicDistance(plan.sigma[0], sigma) < 1e-9,
+             qPrintable(QString::number(plan.sigma[0], 'g', 17)));
     const double d = (contact - plan.targets[0]).norm();
     QVERIFY(std::abs(d - rheo::distanceToPolygon(contact, rheo::paperSquare().points)) < 1e-12);
   }
@@ -223,7 +226,8 @@ private slots:
     double worst = 0.0, largestShift = 0.0;
     for (std::size_t i = 0; i < contacts.size(); ++i) {
       const Vec2& p = contacts[i];
-      worst = std::max(worst, periodicDistance(heavyY.sigma[i], bruteForceSigma(*ellipse, p, weighted.weight, 200000)));
+      worst = std::max(
+          worst, periodicDistance(heavyY.sigma[i], bruteForceSigma(*ellipse, p, weighted.weight, 200000)));
       largestShift = std::max(largestShift, periodicDistance(heavyY.sigma[i], plain.sigma[i]));
       // Each is optimal for its own weighting and no better for the other's.
       QVERIFY(weightedEnergy(*ellipse, p, heavyY.sigma[i], weighted.weight) <=
@@ -234,7 +238,8 @@ private slots:
       if (std::abs(p.x()) > 1e-3 && std::abs(p.y()) > 1e-3)
         QVERIFY(std::abs(heavyY.targets[i].y() - p.y()) < std::abs(plain.targets[i].y() - p.y()));
     }
-    qInfo("weights (1, 4): worst |sigma - brute force| = %.3g, largest shift from W = I: %.3g", worst, largestShift);
+    qInfo("weights (1, 4): worst |sigma - brute force| = %.3g, largest shift from W = I: %.3g", worst,
+          largestShift);
     QVERIFY(worst < 1e-6);
     QVERIFY(largestShift > 1e-3);
   }
@@ -277,7 +282,8 @@ private slots:
     const rheo::PlanResult plan = rheo::planTargets(contacts, *curve);
     double worst = 0.0;
     for (std::size_t i = 0; i < contacts.size(); ++i)
-      worst = std::max(worst, periodicDistance(plan.sigma[i], bruteForceSigma(*curve, contacts[i], Vec2(1, 1), 1000000)));
+      worst = std::max(
+          worst, periodicDistance(plan.sigma[i], bruteForceSigma(*curve, contacts[i], Vec2(1, 1), 1000000)));
     qInfo("worst |sigma - brute force| = %.3g", worst);
     QVERIFY(worst < 1e-6);
   }
@@ -289,7 +295,8 @@ private slots:
     const rheo::PlanResult plan = rheo::planTargets(contacts, broken);
     double worst = 0.0;
     for (std::size_t i = 0; i < contacts.size(); ++i)
-      worst = std::max(worst, periodicDistance(plan.sigma[i], bruteForceSigma(*ellipse, contacts[i], Vec2(1, 1), 1000000)));
+      worst = std::max(worst, periodicDistance(plan.sigma[i],
+                                               bruteForceSigma(*ellipse, contacts[i], Vec2(1, 1), 1000000)));
     qInfo("golden-section fallback: worst |sigma - brute force| = %.3g", worst);
     QVERIFY(worst < 1e-6);
     QVERIFY(std::isfinite(plan.energy));

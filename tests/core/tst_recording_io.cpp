@@ -28,7 +28,8 @@ Recording smallRecording() {
     s.areaError = i == 1 ? -0.0 : 1e-7 * i;
     s.boundaryError = i == 2 ? std::numeric_limits<double>::quiet_NaN() : 2e-4;
     s.pose = Eigen::Vector3d(0.01 * i, -0.02, 0.1 * i);
-    s.contactForce = {Eigen::Vector2d(1.5, -2.25), Eigen::Vector2d(1e-300, std::numeric_limits<double>::infinity())};
+    s.contactForce = {Eigen::Vector2d(1.5, -2.25),
+                      Eigen::Vector2d(1e-300, std::numeric_limits<double>::infinity())};
     if (i == 1) {
       FingerSample f;
       f.position = Eigen::Vector2d(0.1, 0.2);
@@ -58,8 +59,13 @@ void compareRecordings(const Recording& a, const Recording& b) {
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const Sample& x = a.samples[i];
     const Sample& y = b.samples[i];
-    for (auto [p, q] : {std::pair{x.t, y.t}, {x.rmsError, y.rmsError}, {x.area, y.area}, {x.areaError, y.areaError},
-                        {x.boundaryError, y.boundaryError}, {x.pose.x(), y.pose.x()}, {x.pose.y(), y.pose.y()},
+    for (auto [p, q] : {std::pair{x.t, y.t},
+                        {x.rmsError, y.rmsError},
+                        {x.area, y.area},
+                        {x.areaError, y.areaError},
+                        {x.boundaryError, y.boundaryError},
+                        {x.pose.x(), y.pose.x()},
+                        {x.pose.y(), y.pose.y()},
                         {x.pose.z(), y.pose.z()}})
       QVERIFY(sameBits(p, q));
     QCOMPARE(x.contactForce.size(), y.contactForce.size());
@@ -89,7 +95,8 @@ void compareRecordings(const Recording& a, const Recording& b) {
 }
 
 void putU32(std::string& bytes, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
+  for (int i = 0; i < 4; ++i)
+    bytes[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
 template <typename F>
@@ -117,7 +124,8 @@ private slots:
     const std::string path = dir.filePath(QStringLiteral("run.rrec")).toStdString();
     saveRecording(original, path);
     compareRecordings(loadRecording(path), original);
-    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{QStringLiteral("run.rrec")});  // no temporary left
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files),
+             QStringList{QStringLiteral("run.rrec")});  // no temporary left
   }
 
   void truncatedFileIsRefusedAtEveryLength() {
@@ -153,7 +161,9 @@ private slots:
     bad = bytes;
     putU32(bad, 8, 2);
     QVERIFY(refusal([&] { decodeRecording(bad); }).contains(QStringLiteral("unsupported version 2")));
-    QVERIFY(refusal([] { decodeRecording("{\"format\": \"rheoshape-scenario\"}"); }).contains(QStringLiteral("bad header")));
+    QVERIFY(refusal([] {
+              decodeRecording("{\"format\": \"rheoshape-scenario\"}");
+            }).contains(QStringLiteral("bad header")));
 
     QTemporaryDir dir;
     const std::string missing = dir.filePath(QStringLiteral("missing.rrec")).toStdString();

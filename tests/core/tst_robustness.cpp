@@ -29,7 +29,7 @@ private slots:
     QCOMPARE(s.plant.k1, 575.0);         // +25 %
     QCOMPARE(s.plant.c1, 3065.0);        // +25 %
     QCOMPARE(s.plant.c2, 9000.0);
-    QCOMPARE(s.model, Material{});       // the controller keeps the paper's nominal values
+    QCOMPARE(s.model, Material{});  // the controller keeps the paper's nominal values
     QVERIFY(!s.controller.robust.enabled);
     QVERIFY(bundled("paper-task2-ellipse-robust.json").controller.robust.enabled);
   }

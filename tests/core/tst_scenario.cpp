@@ -115,7 +115,8 @@ void compareScenarios(const Scenario& a, const Scenario& b) {
   QVERIFY(i.relTol == j.relTol && i.absTolPosition == j.absTolPosition && i.maxStep == j.maxStep);
   const GripperSpec &g = a.gripper, &h = b.gripper;
   QVERIFY(g.pad == h.pad);
-  QVERIFY(g.frictionCoefficient == h.frictionCoefficient && g.gripForce == h.gripForce && g.gravity == h.gravity);
+  QVERIFY(g.frictionCoefficient == h.frictionCoefficient && g.gripForce == h.gripForce &&
+          g.gravity == h.gravity);
   QVERIFY(g.fingertipRadius == h.fingertipRadius);
   QCOMPARE(g.shapeControl, h.shapeControl);
   QVERIFY(g.pickPosition == h.pickPosition && g.placePosition == h.placePosition);
@@ -123,7 +124,8 @@ void compareScenarios(const Scenario& a, const Scenario& b) {
   QVERIFY(g.openRadius == h.openRadius);
   QVERIFY(g.waypoints == h.waypoints);
   QVERIFY(g.approachTime == h.approachTime && g.closeTime == h.closeTime && g.squeezeTime == h.squeezeTime);
-  QVERIFY(g.liftTime == h.liftTime && g.carryTime == h.carryTime && g.lowerTime == h.lowerTime && g.openTime == h.openTime);
+  QVERIFY(g.liftTime == h.liftTime && g.carryTime == h.carryTime && g.lowerTime == h.lowerTime &&
+          g.openTime == h.openTime);
   QVERIFY(g.walls == h.walls);
   QVERIFY(g.penetrationTolerance == h.penetrationTolerance);
   QVERIFY(g.shapeKp == h.shapeKp && g.shapeKd == h.shapeKd && g.stickStiffness == h.stickStiffness);
@@ -169,10 +171,12 @@ Scenario everyFieldChanged() {
   s.integrator = IntegratorSpec{20.0, 0.02, 0.1, 1e-7, 1e-10, 0.25};
   s.gripper.frictionCoefficient = 1.2, s.gripper.gripForce = 2.5, s.gripper.gravity = 9.80665;
   s.gripper.fingertipRadius = 0.01, s.gripper.shapeControl = true, s.gripper.pad = PadType::Attached;
-  s.gripper.pickPosition = Vec2(0.1, -0.05), s.gripper.placePosition = Vec2(-0.2, 0.3), s.gripper.duration = 12.0;
+  s.gripper.pickPosition = Vec2(0.1, -0.05), s.gripper.placePosition = Vec2(-0.2, 0.3),
+  s.gripper.duration = 12.0;
   s.gripper.openRadius = 0.07;
   s.gripper.waypoints = {Vec2(0.05, 0.1), Vec2(-0.1, 0.2)};
-  s.gripper.approachTime = 0.25, s.gripper.closeTime = 0.75, s.gripper.squeezeTime = 1.5, s.gripper.liftTime = 0.5;
+  s.gripper.approachTime = 0.25, s.gripper.closeTime = 0.75, s.gripper.squeezeTime = 1.5,
+  s.gripper.liftTime = 0.5;
   s.gripper.carryTime = 5.0, s.gripper.lowerTime = 0.5, s.gripper.openTime = 1.5;
   s.gripper.walls = {TrayWall{Vec2(-0.3, 0.2), Vec2(-0.29, 0.4)}};
   s.gripper.penetrationTolerance = 2e-4;
@@ -232,13 +236,15 @@ private slots:
     QCOMPARE(s.integrator.samplePeriod, 0.01);
     QCOMPARE(s.gripper.frictionCoefficient, 1.6);
     QCOMPARE(s.gripper.gripForce, 1.78);  // 0.87 kg * 9.81 / (3 * 1.6)
-    QVERIFY(std::abs(0.87 * s.gripper.gravity / (3 * s.gripper.frictionCoefficient) - s.gripper.gripForce) < 0.005);
+    QVERIFY(std::abs(0.87 * s.gripper.gravity / (3 * s.gripper.frictionCoefficient) - s.gripper.gripForce) <
+            0.005);
     QCOMPARE(s.gripper.duration, 10.0);
     compareScenarios(s, Scenario{});
   }
 
   void absentModelIsThePlant() {
-    const Scenario s = parseScenario(doc(R"("material": {"plant": {"k1_N_per_m": 575, "c2_Ns_per_m": 9000}})"));
+    const Scenario s =
+        parseScenario(doc(R"("material": {"plant": {"k1_N_per_m": 575, "c2_Ns_per_m": 9000}})"));
     QCOMPARE(s.plant.k1, 575.0);
     QCOMPARE(s.plant.c2, 9000.0);
     QCOMPARE(s.plant.c1, 2452.0);
@@ -254,8 +260,9 @@ private slots:
     compareScenarios(back, original);
     QCOMPARE(scenarioToJson(back), text);
     // Written files document themselves: every section is there, indented by two spaces.
-    for (const char* key : {"\"object\"", "\"material\"", "\"model\"", "\"target\"", "\"actuators\"", "\"arm\"",
-                            "\"controller\"", "\"robust\"", "\"planner\"", "\"integrator\"", "\"gripper\""})
+    for (const char* key :
+         {"\"object\"", "\"material\"", "\"model\"", "\"target\"", "\"actuators\"", "\"arm\"",
+          "\"controller\"", "\"robust\"", "\"planner\"", "\"integrator\"", "\"gripper\""})
       QVERIFY2(text.find(key) != std::string::npos, key);
     QVERIFY(text.find("\n  \"version\": 1,\n") != std::string::npos);
   }
@@ -272,7 +279,8 @@ private slots:
 
   void rotationDegreesRoundTripExactly_data() {
     QTest::addColumn<double>("degrees");
-    for (double d : {0.0, 1.0, -1.0, 12.5, 30.0, 45.0, 89.99, 90.0, 180.0, -270.0, 359.0, 1e-7, 123.456789012345})
+    for (double d :
+         {0.0, 1.0, -1.0, 12.5, 30.0, 45.0, 89.99, 90.0, 180.0, -270.0, 359.0, 1e-7, 123.456789012345})
       QTest::newRow(QByteArray::number(d, 'g', 17).constData()) << d;
     // A sweep of awkward values: each must read back to the same radians after a write.
     for (int k = 1; k <= 40; ++k) {
@@ -282,7 +290,8 @@ private slots:
   }
   void rotationDegreesRoundTripExactly() {
     QFETCH(double, degrees);
-    const Scenario first = parseScenario(doc(R"("target": {"rotation_deg": )" + QByteArray::number(degrees, 'g', 17).toStdString() + "}"));
+    const Scenario first = parseScenario(
+        doc(R"("target": {"rotation_deg": )" + QByteArray::number(degrees, 'g', 17).toStdString() + "}"));
     const Scenario second = parseScenario(scenarioToJson(first));
     QVERIFY2(second.target.rotation == first.target.rotation, std::to_string(first.target.rotation).c_str());
   }
@@ -301,24 +310,28 @@ private slots:
     QTest::newRow("IntegratorSpec") << qulonglong(sizeof(IntegratorSpec)) << 6 * d;
     QTest::newRow("TrayWall") << qulonglong(sizeof(TrayWall)) << 2 * v;
     QTest::newRow("GripperSpec") << qulonglong(sizeof(GripperSpec))
-                                 << d /* pad, padded */ + 4 * d + d /* bool, padded to the Vec2 */ + 2 * v + 2 * d /* duration, open radius */ +
-                                        vec /* waypoints */ + 7 * d /* phases */ + vec /* walls */ + 5 * d;
+                                 << d /* pad, padded */ + 4 * d + d /* bool, padded to the Vec2 */ + 2 * v +
+                                        2 * d /* duration, open radius */ + vec /* waypoints */ +
+                                        7 * d /* phases */ + vec /* walls */ + 5 * d;
     QTest::newRow("MeshSpec") << qulonglong(sizeof(MeshSpec)) << d /* int, padded */ + vec + str;
     QTest::newRow("ActuatorSpec") << qulonglong(sizeof(ActuatorSpec))
                                   << d /* int */ + d + vec + sizeof(ArmParameters) + d + vec + d /* int */;
     QTest::newRow("ShapeSpec") << qulonglong(sizeof(ShapeSpec))
-                               << d /* kind */ + 4 * d /* radius, a, b, exponent */ + d /* lobes */ + d /* amplitude */ +
-                                      vec /* points */ + v /* degree, padded to Vec2 */ + v /* center */ + 2 * d;
+                               << d /* kind */ + 4 * d /* radius, a, b, exponent */ + d /* lobes */ +
+                                      d /* amplitude */ + vec /* points */ + v /* degree, padded to Vec2 */ +
+                                      v /* center */ + 2 * d;
   }
   void everyStructFieldIsInTheFormat() {
     QFETCH(qulonglong, actual);
     QFETCH(qulonglong, known);
-    QVERIFY2(actual == known, "the struct changed: add its new field to core/scenario.cpp (read, check, write), "
-                              "docs/scenario-format.md and compareScenarios() here");
+    QVERIFY2(actual == known,
+             "the struct changed: add its new field to core/scenario.cpp (read, check, write), "
+             "docs/scenario-format.md and compareScenarios() here");
   }
 
   void integersMayBeWrittenAsWholeFloats() {
-    const Scenario s = parseScenario(doc(R"("actuators": {"count": 12.0}, "object": {"mesh": {"boundary_nodes": 7.2e1}})"));
+    const Scenario s =
+        parseScenario(doc(R"("actuators": {"count": 12.0}, "object": {"mesh": {"boundary_nodes": 7.2e1}})"));
     QCOMPARE(s.actuators.count, 12);
     QCOMPARE(s.mesh.boundaryNodes, 72);
   }
@@ -352,7 +365,8 @@ private slots:
     QTest::addColumn<QString>("message");  // a fragment that makes the message specific
 
     auto row = [](const char* name, const std::string& json, const char* field, const char* message) {
-      QTest::newRow(name) << QByteArray::fromStdString(json) << QString::fromUtf8(field) << QString::fromUtf8(message);
+      QTest::newRow(name) << QByteArray::fromStdString(json) << QString::fromUtf8(field)
+                          << QString::fromUtf8(message);
     };
     // The document itself.
     row("not JSON", "{\"format\": \"rheoshape-scenario\",\n \"version\": 1,\n \"name\": }", "", "line 3");
@@ -365,8 +379,8 @@ private slots:
     // The root object and 63 arrays are allowed; the 64th array is refused, at the path of its slot.
     std::string deepPath = "name";
     for (int k = 0; k < 63; ++k) deepPath += "[0]";
-    row("nested too deep", doc(R"("name": )" + std::string(100, '[') + std::string(100, ']')), deepPath.c_str(),
-        "nested deeper than 64 levels");
+    row("nested too deep", doc(R"("name": )" + std::string(100, '[') + std::string(100, ']')),
+        deepPath.c_str(), "nested deeper than 64 levels");
     row("duplicate key", doc(R"("material": {"plant": {"k1_N_per_m": 1, "k1_N_per_m": 2}})"),
         "material.plant.k1_N_per_m", "duplicate key");
     // Format and version.
@@ -377,42 +391,51 @@ private slots:
     row("version 2", R"({"format": "rheoshape-scenario", "version": 2, "new_key": 1})", "version",
         "this file is format version 2; this RheoShape reads version 1");
     row("version 0", R"({"format": "rheoshape-scenario", "version": 0})", "version", "format version 0");
-    row("version string", R"({"format": "rheoshape-scenario", "version": "1"})", "version", "expected an integer");
-    row("version float", R"({"format": "rheoshape-scenario", "version": 1.5})", "version", "expected an integer");
+    row("version string", R"({"format": "rheoshape-scenario", "version": "1"})", "version",
+        "expected an integer");
+    row("version float", R"({"format": "rheoshape-scenario", "version": 1.5})", "version",
+        "expected an integer");
     // Unknown keys, with and without a suggestion.
     row("unknown top key near", doc(R"("controler": {})"), "controler", "did you mean \"controller\"");
     row("unknown top key far", doc(R"("colour": "red")"), "colour", "known keys: format, version, name");
-    row("unknown material key", doc(R"("material": {"plant": {"k1_N_per_mm": 460}})"), "material.plant.k1_N_per_mm",
-        "did you mean \"k1_N_per_m\"");
-    row("unknown material section", doc(R"("material": {"plants": {}})"), "material.plants", "did you mean \"plant\"");
+    row("unknown material key", doc(R"("material": {"plant": {"k1_N_per_mm": 460}})"),
+        "material.plant.k1_N_per_mm", "did you mean \"k1_N_per_m\"");
+    row("unknown material section", doc(R"("material": {"plants": {}})"), "material.plants",
+        "did you mean \"plant\"");
     row("unknown arm key", doc(R"("actuators": {"arm": {"i1_kg_m2": 1e-4}})"), "actuators.arm.i1_kg_m2",
         "did you mean \"I1_kg_m2\"");
     row("unknown robust key", doc(R"("controller": {"robust": {"lamda": 1e-4}})"), "controller.robust.lamda",
         "did you mean \"lambda\"");
-    row("unknown integrator key", doc(R"("integrator": {"dt": 0.001})"), "integrator.dt", "unknown key \"dt\"");
-    row("shape key of another kind", doc(R"("object": {"shape": {"kind": "circle", "a_m": 0.05}})"), "object.shape.a_m",
-        "for a circle, which takes radius_m");
+    row("unknown integrator key", doc(R"("integrator": {"dt": 0.001})"), "integrator.dt",
+        "unknown key \"dt\"");
+    row("shape key of another kind", doc(R"("object": {"shape": {"kind": "circle", "a_m": 0.05}})"),
+        "object.shape.a_m", "for a circle, which takes radius_m");
     row("shape key typo", doc(R"("object": {"shape": {"radius": 0.05}})"), "object.shape.radius",
         "did you mean \"radius_m\"");
-    row("unknown shape kind", doc(R"("target": {"kind": "triangle"})"), "target.kind", "unknown shape kind \"triangle\"");
+    row("unknown shape kind", doc(R"("target": {"kind": "triangle"})"), "target.kind",
+        "unknown shape kind \"triangle\"");
     row("unknown type", doc(R"("type": "pick-and-place")"), "type", "known types: shaping, pick_and_place");
     // Wrong types.
-    row("string for number", doc(R"("material": {"plant": {"k1_N_per_m": "460"}})"), "material.plant.k1_N_per_m",
-        "expected a number, got the string \"460\"");
-    row("bool for number", doc(R"("controller": {"kp_per_s2": true})"), "controller.kp_per_s2", "expected a number");
-    row("null for number", doc(R"("integrator": {"t_end_s": null})"), "integrator.t_end_s", "expected a number, got null");
-    row("float for int", doc(R"("actuators": {"count": 12.5})"), "actuators.count", "expected an integer, got 12.5");
-    row("float for ring", doc(R"("object": {"mesh": {"ring_nodes": [6, 12.5]}})"), "object.mesh.ring_nodes[1]",
-        "expected an integer");
+    row("string for number", doc(R"("material": {"plant": {"k1_N_per_m": "460"}})"),
+        "material.plant.k1_N_per_m", "expected a number, got the string \"460\"");
+    row("bool for number", doc(R"("controller": {"kp_per_s2": true})"), "controller.kp_per_s2",
+        "expected a number");
+    row("null for number", doc(R"("integrator": {"t_end_s": null})"), "integrator.t_end_s",
+        "expected a number, got null");
+    row("float for int", doc(R"("actuators": {"count": 12.5})"), "actuators.count",
+        "expected an integer, got 12.5");
+    row("float for ring", doc(R"("object": {"mesh": {"ring_nodes": [6, 12.5]}})"),
+        "object.mesh.ring_nodes[1]", "expected an integer");
     row("int out of range", doc(R"("actuators": {"count": 99999999999})"), "actuators.count", "out of range");
-    row("whole float out of range", doc(R"("actuators": {"count": 1e10})"), "actuators.count", "out of range");
-    row("string for bool", doc(R"("controller": {"robust": {"enabled": "yes"}})"), "controller.robust.enabled",
-        "expected true or false");
+    row("whole float out of range", doc(R"("actuators": {"count": 1e10})"), "actuators.count",
+        "out of range");
+    row("string for bool", doc(R"("controller": {"robust": {"enabled": "yes"}})"),
+        "controller.robust.enabled", "expected true or false");
     row("number for name", doc(R"("name": 5)"), "name", "expected a string");
     row("array for section", doc(R"("material": [])"), "material", "expected an object");
     row("number for shape", doc(R"("object": {"shape": 5})"), "object.shape", "expected a shape object");
-    row("point of one number", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [1]]})"), "target.points_m[1]",
-        "expected [x, y]");
+    row("point of one number", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [1]]})"),
+        "target.points_m[1]", "expected [x, y]");
     row("point a string", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.1, 0], "x"]})"),
         "target.points_m[2]", "expected [x, y]");
     row("weight not a pair", doc(R"("planner": {"weight": 1})"), "planner.weight", "expected [x, y]");
@@ -422,57 +445,69 @@ private slots:
         "target.points_m[1][0]", "finite");
     row("NaN literal", doc(R"("integrator": {"t_end_s": NaN})"), "", "not JSON");
     // Material.
-    row("negative mass", doc(R"("material": {"plant": {"node_mass_kg": -0.006}})"), "material.plant.node_mass_kg",
-        "must be > 0, got -0.006");
-    row("zero mass", doc(R"("material": {"plant": {"node_mass_kg": 0}})"), "material.plant.node_mass_kg", "must be > 0");
-    row("zero stiffness", doc(R"("material": {"plant": {"k1_N_per_m": 0}})"), "material.plant.k1_N_per_m", "must be > 0");
-    row("negative c1", doc(R"("material": {"plant": {"c1_Ns_per_m": -5}})"), "material.plant.c1_Ns_per_m", "must be > 0");
-    row("zero c2", doc(R"("material": {"plant": {"c2_Ns_per_m": 0}})"), "material.plant.c2_Ns_per_m", "must be > 0");
-    row("bad model mass", doc(R"("material": {"model": {"node_mass_kg": -1}})"), "material.model.node_mass_kg",
+    row("negative mass", doc(R"("material": {"plant": {"node_mass_kg": -0.006}})"),
+        "material.plant.node_mass_kg", "must be > 0, got -0.006");
+    row("zero mass", doc(R"("material": {"plant": {"node_mass_kg": 0}})"), "material.plant.node_mass_kg",
         "must be > 0");
+    row("zero stiffness", doc(R"("material": {"plant": {"k1_N_per_m": 0}})"), "material.plant.k1_N_per_m",
+        "must be > 0");
+    row("negative c1", doc(R"("material": {"plant": {"c1_Ns_per_m": -5}})"), "material.plant.c1_Ns_per_m",
+        "must be > 0");
+    row("zero c2", doc(R"("material": {"plant": {"c2_Ns_per_m": 0}})"), "material.plant.c2_Ns_per_m",
+        "must be > 0");
+    row("bad model mass", doc(R"("material": {"model": {"node_mass_kg": -1}})"),
+        "material.model.node_mass_kg", "must be > 0");
     // Mesh sizes.
-    row("boundary too small", doc(R"("object": {"mesh": {"boundary_nodes": 2}})"), "object.mesh.boundary_nodes",
-        "must be in [3, 20000], got 2");
-    row("boundary too large", doc(R"("object": {"mesh": {"boundary_nodes": 20001}})"), "object.mesh.boundary_nodes",
-        "must be in [3, 20000]");
+    row("boundary too small", doc(R"("object": {"mesh": {"boundary_nodes": 2}})"),
+        "object.mesh.boundary_nodes", "must be in [3, 20000], got 2");
+    row("boundary too large", doc(R"("object": {"mesh": {"boundary_nodes": 20001}})"),
+        "object.mesh.boundary_nodes", "must be in [3, 20000]");
     row("ring too small", doc(R"("object": {"mesh": {"ring_nodes": [6, 2]}})"), "object.mesh.ring_nodes[1]",
         "at least 3 nodes");
-    row("too many nodes", doc(R"("object": {"mesh": {"boundary_nodes": 20000, "ring_nodes": [100000, 90000]}})"),
+    row("too many nodes",
+        doc(R"("object": {"mesh": {"boundary_nodes": 20000, "ring_nodes": [100000, 90000]}})"),
         "object.mesh.ring_nodes", "more than 200000 nodes");
-    row("file and counts", doc(R"("object": {"mesh": {"file": "m.json", "boundary_nodes": 72}})"), "object.mesh.file",
-        "not both");
+    row("file and counts", doc(R"("object": {"mesh": {"file": "m.json", "boundary_nodes": 72}})"),
+        "object.mesh.file", "not both");
     row("empty file name", doc(R"("object": {"mesh": {"file": ""}})"), "object.mesh.file", "is empty");
     row("missing mesh file", doc(R"("object": {"mesh": {"file": "/nonexistent/rheoshape/mesh.json"}})"),
         "object.mesh.file", "cannot open /nonexistent/rheoshape/mesh.json");
     // Actuators.
     row("more actuators than boundary nodes", doc(R"("actuators": {"count": 80})"), "actuators.count",
         "80 actuators but the boundary has 72 nodes");
-    row("actuators vs smaller boundary", doc(R"("object": {"mesh": {"boundary_nodes": 24}}, "actuators": {"count": 36})"),
-        "actuators.count", "36 actuators but the boundary has 24 nodes");
+    row("actuators vs smaller boundary",
+        doc(R"("object": {"mesh": {"boundary_nodes": 24}}, "actuators": {"count": 36})"), "actuators.count",
+        "36 actuators but the boundary has 24 nodes");
     row("no actuators", doc(R"("actuators": {"count": 0})"), "actuators.count", "at least 1");
-    row("node twice", doc(R"("actuators": {"nodes": [0, 5, 0]})"), "actuators.nodes[2]", "already held by actuators.nodes[0]");
+    row("node twice", doc(R"("actuators": {"nodes": [0, 5, 0]})"), "actuators.nodes[2]",
+        "already held by actuators.nodes[0]");
     row("node out of range", doc(R"("actuators": {"nodes": [0, 72]})"), "actuators.nodes[1]", "out of range");
     row("negative node", doc(R"("actuators": {"nodes": [-1]})"), "actuators.nodes[0]", "out of range");
     row("count disagrees with nodes", doc(R"("actuators": {"count": 3, "nodes": [0, 1]})"), "actuators.count",
         "3 actuators but actuators.nodes lists 2 nodes");
-    row("bases count", doc(R"("actuators": {"bases": [[0.2, 0]]})"), "actuators.bases", "1 bases for 36 actuators");
+    row("bases count", doc(R"("actuators": {"bases": [[0.2, 0]]})"), "actuators.bases",
+        "1 bases for 36 actuators");
     row("elbow zero", doc(R"("actuators": {"elbow": 0})"), "actuators.elbow", "must be 1 or -1");
     row("elbow two", doc(R"("actuators": {"elbow": 2})"), "actuators.elbow", "must be 1 or -1");
-    row("negative link", doc(R"("actuators": {"arm": {"l1_m": -0.06}})"), "actuators.arm.l1_m", "must be > 0");
+    row("negative link", doc(R"("actuators": {"arm": {"l1_m": -0.06}})"), "actuators.arm.l1_m",
+        "must be > 0");
     row("zero link mass", doc(R"("actuators": {"arm": {"m2_kg": 0}})"), "actuators.arm.m2_kg", "must be > 0");
-    row("zero inertia", doc(R"("actuators": {"arm": {"I2_kg_m2": 0}})"), "actuators.arm.I2_kg_m2", "must be > 0");
-    row("zero base radius", doc(R"("actuators": {"base_radius_m": 0})"), "actuators.base_radius_m", "must be > 0");
+    row("zero inertia", doc(R"("actuators": {"arm": {"I2_kg_m2": 0}})"), "actuators.arm.I2_kg_m2",
+        "must be > 0");
+    row("zero base radius", doc(R"("actuators": {"base_radius_m": 0})"), "actuators.base_radius_m",
+        "must be > 0");
     // Integrator limits.
     row("zero end time", doc(R"("integrator": {"t_end_s": 0})"), "integrator.t_end_s", "(0, 1e5]");
     row("huge end time", doc(R"("integrator": {"t_end_s": 1e6})"), "integrator.t_end_s", "(0, 1e5]");
     row("tiny sample period", doc(R"("integrator": {"sample_period_s": 1e-6})"), "integrator.sample_period_s",
         "[1e-5 s");
-    row("sample period past end", doc(R"("integrator": {"t_end_s": 1, "sample_period_s": 2, "frame_period_s": 2})"),
+    row("sample period past end",
+        doc(R"("integrator": {"t_end_s": 1, "sample_period_s": 2, "frame_period_s": 2})"),
         "integrator.sample_period_s", "t_end_s = 1.0 s");
     row("too many samples", doc(R"("integrator": {"t_end_s": 1e5, "sample_period_s": 1e-4})"),
         "integrator.sample_period_s", "at most 1e7");
-    row("frame faster than samples", doc(R"("integrator": {"frame_period_s": 0.001})"), "integrator.frame_period_s",
-        ">= sample_period_s");
+    row("frame faster than samples", doc(R"("integrator": {"frame_period_s": 0.001})"),
+        "integrator.frame_period_s", ">= sample_period_s");
     row("too many frame positions",
         doc(R"("object": {"mesh": {"boundary_nodes": 20000, "ring_nodes": [60000, 100000]}},
                "integrator": {"t_end_s": 1000, "frame_period_s": 0.1})"),
@@ -485,7 +520,8 @@ private slots:
     // Controller.
     row("zero kp", doc(R"("controller": {"kp_per_s2": 0})"), "controller.kp_per_s2", "must be > 0");
     row("negative kd", doc(R"("controller": {"kd_per_s": -50})"), "controller.kd_per_s", "must be > 0");
-    row("zero lambda", doc(R"("controller": {"robust": {"lambda": 0}})"), "controller.robust.lambda", "must be > 0");
+    row("zero lambda", doc(R"("controller": {"robust": {"lambda": 0}})"), "controller.robust.lambda",
+        "must be > 0");
     row("zero Q position", doc(R"("controller": {"robust": {"q_position_per_s2": 0}})"),
         "controller.robust.q_position_per_s2", "must be > 0");
     row("mass uncertainty 1", doc(R"("controller": {"robust": {"mass_uncertainty": 1}})"),
@@ -501,41 +537,51 @@ private slots:
     row("no seed samples", doc(R"("planner": {"seed_samples": 0})"), "planner.seed_samples", "[1, 100000]");
     row("zero planner tolerance", doc(R"("planner": {"tolerance": 0})"), "planner.tolerance", "(0, 1e-2]");
     // Gripper.
-    row("zero friction", doc(R"("gripper": {"friction_coefficient": 0})"), "gripper.friction_coefficient", "must be > 0");
-    row("unknown pad", doc(R"("gripper": {"pad": "velcro"})"), "gripper.pad", "unknown pad \"velcro\" (known pads: friction, attached)");
+    row("zero friction", doc(R"("gripper": {"friction_coefficient": 0})"), "gripper.friction_coefficient",
+        "must be > 0");
+    row("unknown pad", doc(R"("gripper": {"pad": "velcro"})"), "gripper.pad",
+        "unknown pad \"velcro\" (known pads: friction, attached)");
     row("pad not a string", doc(R"("gripper": {"pad": 1})"), "gripper.pad", "expected a string");
     row("negative grip", doc(R"("gripper": {"grip_force_N": -1})"), "gripper.grip_force_N", "must be >= 0");
     row("zero duration", doc(R"("gripper": {"duration_s": 0})"), "gripper.duration_s", "(0, 1e5] s");
-    row("zero fingertip", doc(R"("gripper": {"fingertip_radius_m": 0})"), "gripper.fingertip_radius_m", "must be > 0");
-    row("open radius inside the finger", doc(R"("gripper": {"open_radius_m": 0.005})"), "gripper.open_radius_m",
-        "larger than fingertip_radius_m");
+    row("zero fingertip", doc(R"("gripper": {"fingertip_radius_m": 0})"), "gripper.fingertip_radius_m",
+        "must be > 0");
+    row("open radius inside the finger", doc(R"("gripper": {"open_radius_m": 0.005})"),
+        "gripper.open_radius_m", "larger than fingertip_radius_m");
     row("phases too long", doc(R"("gripper": {"carry_s": 9})"), "gripper.duration_s", "longer than");
     row("zero lift", doc(R"("gripper": {"lift_s": 0})"), "gripper.lift_s", "must be > 0");
-    row("wall upside down", doc(R"("gripper": {"walls_m": [[[0.3, 0.1], [0.2, 0.2]]]})"), "gripper.walls_m[0]",
-        "above and right");
-    row("wall with one corner", doc(R"("gripper": {"walls_m": [[[0.3, 0.1]]]})"), "gripper.walls_m[0]", "two corners");
-    row("macro step too long", doc(R"("gripper": {"macro_step_s": 0.1})"), "gripper.macro_step_s", "[1e-5, 0.01]");
+    row("wall upside down", doc(R"("gripper": {"walls_m": [[[0.3, 0.1], [0.2, 0.2]]]})"),
+        "gripper.walls_m[0]", "above and right");
+    row("wall with one corner", doc(R"("gripper": {"walls_m": [[[0.3, 0.1]]]})"), "gripper.walls_m[0]",
+        "two corners");
+    row("macro step too long", doc(R"("gripper": {"macro_step_s": 0.1})"), "gripper.macro_step_s",
+        "[1e-5, 0.01]");
     // Shapes: parameters (from makeCurve), self-intersection, zero area.
-    row("negative radius", doc(R"("object": {"shape": {"radius_m": -0.04}})"), "object.shape", "radius: must be > 0");
+    row("negative radius", doc(R"("object": {"shape": {"radius_m": -0.04}})"), "object.shape",
+        "radius: must be > 0");
     row("zero semi-axis", doc(R"("target": {"b_m": 0})"), "target", "b: must be > 0");
     row("star amplitude", doc(R"("object": {"shape": {"kind": "star", "amplitude": 1.5}})"), "object.shape",
         "amplitude: must be in [0, 1)");
     row("zero scale", doc(R"("target": {"scale": 0})"), "target", "scale: must be > 0");
     row("superellipse exponent", doc(R"("target": {"kind": "superellipse", "exponent": -2})"), "target",
         "exponent: must be > 0");
-    row("polygon too few points", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.1, 0]]})"), "target",
-        "points: need at least 3");
+    row("polygon too few points", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.1, 0]]})"),
+        "target", "points: need at least 3");
     row("bspline degree", doc(R"("target": {"kind": "bspline", "degree": 4,
-        "points_m": [[0.05, 0], [0, 0.05], [-0.05, 0], [0, -0.05]]})"), "target", "degree: must be <");
+        "points_m": [[0.05, 0], [0, 0.05], [-0.05, 0], [0, -0.05]]})"),
+        "target", "degree: must be <");
     row("self-intersecting polygon",
-        doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0, 0.05], [0.2, 0], [0.2, 0.1]]})"), "target",
-        "crosses itself");
-    row("zero-area polygon", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.05, 0], [0.1, 0]]})"),
-        "target", "zero area");
+        doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0, 0.05], [0.2, 0], [0.2, 0.1]]})"),
+        "target", "crosses itself");
+    row("zero-area polygon",
+        doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.05, 0], [0.1, 0]]})"), "target",
+        "zero area");
     row("clockwise polygon",
         doc(R"("object": {"shape": {"kind": "polygon", "points_m": [[0, 0], [0, 0.1], [0.1, 0.1], [0.1, 0]]}})"),
         "object.shape", "clockwise");
-    row("too many points", [] {
+    row(
+        "too many points",
+        [] {
           std::string points;
           for (int k = 0; k < 10001; ++k) points += (k ? ", " : "") + std::string("[0, 0]");
           return doc(R"("target": {"kind": "polygon", "points_m": [)" + points + "]}");
@@ -575,12 +621,24 @@ private slots:
     QTest::addColumn<QString>("kind");
     QTest::addColumn<QString>("field");
     QTest::addColumn<QString>("message");
-    QTest::newRow("missing") << "missing" << "file" << "No such file or directory";
-    QTest::newRow("empty") << "empty" << "file" << "is empty";
-    QTest::newRow("too large") << "large" << "file" << "too large";
-    QTest::newRow("folder") << "folder" << "file" << "is a folder";
-    QTest::newRow("not JSON") << "garbage" << "" << "line 2";
-    QTest::newRow("bad value") << "bad" << "material.plant.k1_N_per_m" << "must be > 0";
+    QTest::newRow("missing") << "missing"
+                             << "file"
+                             << "No such file or directory";
+    QTest::newRow("empty") << "empty"
+                           << "file"
+                           << "is empty";
+    QTest::newRow("too large") << "large"
+                               << "file"
+                               << "too large";
+    QTest::newRow("folder") << "folder"
+                            << "file"
+                            << "is a folder";
+    QTest::newRow("not JSON") << "garbage"
+                              << ""
+                              << "line 2";
+    QTest::newRow("bad value") << "bad"
+                               << "material.plant.k1_N_per_m"
+                               << "must be > 0";
   }
   void loadScenarioFileErrors() {
     QFETCH(QString, kind);
@@ -610,10 +668,12 @@ private slots:
     QVERIFY(QDir(dir.path()).mkdir(QStringLiteral("meshes")));
     writeAll(folder + "/meshes/square.json", kSquareMesh);
     const std::string scenarioPath = folder + "/s.json";
-    writeAll(scenarioPath, doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 4})"));
+    writeAll(scenarioPath,
+             doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 4})"));
 
     const Scenario s = loadScenario(scenarioPath);
-    const std::string expected = std::filesystem::path(folder + "/meshes/square.json").lexically_normal().string();
+    const std::string expected =
+        std::filesystem::path(folder + "/meshes/square.json").lexically_normal().string();
     QCOMPARE(s.mesh.file, expected);
     QCOMPARE(s.mesh.boundaryNodes, 4);  // taken from the file
 
@@ -625,25 +685,30 @@ private slots:
     compareScenarios(loadScenario(copyPath), s);
 
     // The actuator count is checked against the file's boundary (4 nodes).
-    writeAll(scenarioPath, doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 5})"));
+    writeAll(scenarioPath,
+             doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 5})"));
     try {
       loadScenario(scenarioPath);
       QFAIL("accepted");
     } catch (const ScenarioError& e) {
       QCOMPARE(QString::fromStdString(e.field()), QStringLiteral("actuators.count"));
-      QVERIFY2(QString::fromUtf8(e.what()).contains(QLatin1String("5 actuators but the boundary has 4 nodes")), e.what());
+      QVERIFY2(
+          QString::fromUtf8(e.what()).contains(QLatin1String("5 actuators but the boundary has 4 nodes")),
+          e.what());
     }
 
     // A broken mesh file is reported under object.mesh.file, with the mesh's own path inside.
     writeAll(folder + "/meshes/square.json", squareMeshWith("boundary", "[3, 2, 1, 0]"));
-    writeAll(scenarioPath, doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 4})"));
+    writeAll(scenarioPath,
+             doc(R"("object": {"mesh": {"file": "meshes/square.json"}}, "actuators": {"count": 4})"));
     try {
       loadScenario(scenarioPath);
       QFAIL("accepted");
     } catch (const ScenarioError& e) {
       QCOMPARE(QString::fromStdString(e.field()), QStringLiteral("object.mesh.file"));
       const QString what = QString::fromUtf8(e.what());
-      QVERIFY2(what.contains(QLatin1String("square.json: boundary: ")) && what.contains(QLatin1String("clockwise")),
+      QVERIFY2(what.contains(QLatin1String("square.json: boundary: ")) &&
+                   what.contains(QLatin1String("clockwise")),
                e.what());
     }
   }
@@ -690,13 +755,15 @@ private slots:
       QFAIL("saved");
     } catch (const std::runtime_error& e) {
       const QString what = QString::fromUtf8(e.what());
-      QVERIFY2(what.contains(QString::fromStdString(path)) && what.contains(QLatin1String("Not a directory")), e.what());
+      QVERIFY2(what.contains(QString::fromStdString(path)) && what.contains(QLatin1String("Not a directory")),
+               e.what());
     }
     QCOMPARE(readAll(file), std::string("I am a file"));
   }
 
   void saveIntoReadOnlyFolderFailsAndKeepsTheOldFile() {
-    if (::geteuid() == 0) QSKIP("running as root: permission bits do not stop root (the other save tests cover failures)");
+    if (::geteuid() == 0)
+      QSKIP("running as root: permission bits do not stop root (the other save tests cover failures)");
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     const std::string path = dir.filePath(QStringLiteral("s.json")).toStdString();
@@ -738,7 +805,7 @@ private slots:
     QVERIFY(dir.isValid());
     const std::string path = dir.filePath(QStringLiteral("s.json")).toStdString();
     writeAll(path, "old contents");
-    rlimit saved {};
+    rlimit saved{};
     QCOMPARE(::getrlimit(RLIMIT_FSIZE, &saved), 0);
     rlimit small = saved;
     small.rlim_cur = 4096;
@@ -820,7 +887,8 @@ private slots:
     QTest::addColumn<QString>("field");
     QTest::addColumn<QString>("message");
     auto row = [](const char* name, const std::string& json, const char* field, const char* message) {
-      QTest::newRow(name) << QByteArray::fromStdString(json) << QString::fromUtf8(field) << QString::fromUtf8(message);
+      QTest::newRow(name) << QByteArray::fromStdString(json) << QString::fromUtf8(field)
+                          << QString::fromUtf8(message);
     };
     const std::string elements8 = R"([[0, 1], [1, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])";
     row("not JSON", "{\"nodes\": [\n", "", "not JSON");
@@ -831,34 +899,46 @@ private slots:
     row("nodes missing", R"({"elements": [], "boundary": []})", "nodes", "missing");
     row("nodes not an array", squareMeshWith("nodes", "5"), "nodes", "expected an array");
     row("too few nodes", squareMeshWith("nodes", "[[0, 0], [1, 0]]"), "nodes", "at least 3 nodes");
-    row("node not a pair", squareMeshWith("nodes", "[[0, 0], [0.1, 0], [0.1, 0.1, 0], [0, 0.1], [0.05, 0.05]]"),
-        "nodes[2]", "expected [x, y]");
-    row("inf coordinate", squareMeshWith("nodes", "[[0, 0], [1e999, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05]]"), "",
-        "finite");
-    row("index out of range", squareMeshWith("elements", R"([[0, 1], [1, 2], [2, 3], [3, 0], [0, 200], [1, 4], [2, 4], [3, 4]])"),
+    row("node not a pair",
+        squareMeshWith("nodes", "[[0, 0], [0.1, 0], [0.1, 0.1, 0], [0, 0.1], [0.05, 0.05]]"), "nodes[2]",
+        "expected [x, y]");
+    row("inf coordinate", squareMeshWith("nodes", "[[0, 0], [1e999, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05]]"),
+        "", "finite");
+    row("index out of range",
+        squareMeshWith("elements", R"([[0, 1], [1, 2], [2, 3], [3, 0], [0, 200], [1, 4], [2, 4], [3, 4]])"),
         "elements[4]", "node index 200 out of range (mesh has 5 nodes)");
-    row("negative index", squareMeshWith("elements", R"([[0, 1], [1, 2], [2, 3], [3, -1], [0, 4], [1, 4], [2, 4], [3, 4]])"),
+    row("negative index",
+        squareMeshWith("elements", R"([[0, 1], [1, 2], [2, 3], [3, -1], [0, 4], [1, 4], [2, 4], [3, 4]])"),
         "elements[3]", "node index -1 out of range");
-    row("fractional index", squareMeshWith("elements", R"([[0, 1], [1, 2.5], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])"),
+    row("fractional index",
+        squareMeshWith("elements", R"([[0, 1], [1, 2.5], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])"),
         "elements[1]", "an integer");
-    row("element not a pair", squareMeshWith("elements", R"([[0, 1, 2]])"), "elements[0]", "two node indices");
-    row("duplicate element", squareMeshWith("elements", elements8.substr(0, elements8.size() - 1) + ", [1, 0]]"),
-        "elements[8]", "duplicate element: nodes 0 and 1 are already joined by elements[0]");
-    row("element to itself", squareMeshWith("elements", R"([[0, 1], [1, 2], [2, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])"),
+    row("element not a pair", squareMeshWith("elements", R"([[0, 1, 2]])"), "elements[0]",
+        "two node indices");
+    row("duplicate element",
+        squareMeshWith("elements", elements8.substr(0, elements8.size() - 1) + ", [1, 0]]"), "elements[8]",
+        "duplicate element: nodes 0 and 1 are already joined by elements[0]");
+    row("element to itself",
+        squareMeshWith("elements",
+                       R"([[0, 1], [1, 2], [2, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])"),
         "elements[2]", "joins node 2 to itself");
     row("no elements", squareMeshWith("elements", "[]"), "elements", "at least one element");
     row("coincident nodes",
         R"({"nodes": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05], [0.05, 0.05]],
-            "elements": )" + elements8.substr(0, elements8.size() - 1) + R"(, [4, 5]], "boundary": [0, 1, 2, 3]})",
+            "elements": )" +
+            elements8.substr(0, elements8.size() - 1) + R"(, [4, 5]], "boundary": [0, 1, 2, 3]})",
         "elements[8]", "same position");
-    row("free node", R"({"nodes": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05], [0.02, 0.03]],
-            "elements": )" + elements8 + R"(, "boundary": [0, 1, 2, 3]})",
+    row("free node",
+        R"({"nodes": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05], [0.02, 0.03]],
+            "elements": )" +
+            elements8 + R"(, "boundary": [0, 1, 2, 3]})",
         "nodes[5]", "in no element");
     row("clockwise boundary", squareMeshWith("boundary", "[3, 2, 1, 0]"), "boundary", "clockwise");
     row("repeated boundary node", squareMeshWith("boundary", "[0, 1, 2, 3, 0]"), "boundary[4]",
         "node 0 is already on the boundary at boundary[0]");
     row("too short boundary", squareMeshWith("boundary", "[0, 1]"), "boundary", "at least 3 nodes");
-    row("boundary out of range", squareMeshWith("boundary", "[0, 1, 9]"), "boundary[2]", "node index 9 out of range");
+    row("boundary out of range", squareMeshWith("boundary", "[0, 1, 9]"), "boundary[2]",
+        "node index 9 out of range");
     row("crossing boundary", squareMeshWith("boundary", "[0, 2, 1, 3]"), "boundary", "crosses itself");
     row("flat boundary folds back", squareMeshWith("boundary", "[0, 4, 2]"), "boundary", "crosses itself");
   }

@@ -36,8 +36,8 @@ ShapeSpec star(int lobes, double amplitude) {
 }
 // An irregular convex-concave hexagon, counter-clockwise, m.
 std::vector<Vec2> irregularPoints() {
-  return {Vec2(0.05, 0.0), Vec2(0.03, 0.04), Vec2(-0.01, 0.02), Vec2(-0.04, 0.035), Vec2(-0.045, -0.02),
-          Vec2(0.01, -0.05)};
+  return {Vec2(0.05, 0.0),    Vec2(0.03, 0.04),    Vec2(-0.01, 0.02),
+          Vec2(-0.04, 0.035), Vec2(-0.045, -0.02), Vec2(0.01, -0.05)};
 }
 ShapeSpec polygon(const std::vector<Vec2>& points) {
   ShapeSpec s = spec(ShapeKind::Polygon);
@@ -60,7 +60,8 @@ ShapeSpec posed(ShapeSpec s, const Vec2& center, double rotation, double scale) 
 /// One row per kind (and a few variants): the curves most tests run over.
 void addEveryKind() {
   QTest::addColumn<ShapeSpec>("shape");
-  QTest::addColumn<int>("pieces");  // the curve's pieces join at sigma = k/pieces (knots, corners, cusps); 0: one piece
+  QTest::addColumn<int>(
+      "pieces");  // the curve's pieces join at sigma = k/pieces (knots, corners, cusps); 0: one piece
   QTest::newRow("circle") << rheo::paperCircle() << 0;
   QTest::newRow("ellipse") << rheo::paperEllipse() << 0;
   QTest::newRow("ellipse posed") << posed(rheo::paperEllipse(), Vec2(0.3, -0.2), 0.7, 1.6) << 0;
@@ -73,10 +74,13 @@ void addEveryKind() {
   QTest::newRow("polygon") << polygon(irregularPoints()) << 6;
   QTest::newRow("bspline degree 2") << bspline(irregularPoints(), 2) << 6;
   QTest::newRow("bspline degree 3") << bspline(irregularPoints(), 3) << 6;
-  QTest::newRow("bspline degree 5 posed") << posed(bspline(irregularPoints(), 5), Vec2(1.0, 2.0), 2.0, 3.0) << 6;
+  QTest::newRow("bspline degree 5 posed")
+      << posed(bspline(irregularPoints(), 5), Vec2(1.0, 2.0), 2.0, 3.0) << 6;
 }
 
-double relativeError(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
+double relativeError(double value, double reference) {
+  return std::abs(value - reference) / std::abs(reference);
+}
 
 /// Length of the curve between sigma0 and sigma1 by composite Simpson on |c'| (an independent integral).
 double simpsonArc(const rheo::ClosedCurve& curve, double sigma0, double sigma1, int intervals) {
@@ -127,17 +131,18 @@ private slots:
     QTest::newRow("superellipse n=2 is the ellipse") << superellipse(2.0) << kPi * 0.05 * 0.032;
     QTest::newRow("superellipse n=1 is a rhombus") << superellipse(1.0) << 2.0 * 0.05 * 0.032;
     QTest::newRow("triangle") << polygon({Vec2(0, 0), Vec2(0.1, 0), Vec2(0.02, 0.05)}) << 0.5 * 0.1 * 0.05;
-    QTest::newRow("ellipse scaled 1.5") << posed(rheo::paperEllipse(), Vec2(2, 3), 0.4, 1.5)
-                                        << kPi * 0.05 * 0.032 * 2.25;
-    QTest::newRow("square rotated and moved") << posed(rheo::paperSquare(), Vec2(-1, 0.5), 0.3, 2.0)
-                                              << 2.0 * 0.05 * 0.05 * 4.0;
+    QTest::newRow("ellipse scaled 1.5")
+        << posed(rheo::paperEllipse(), Vec2(2, 3), 0.4, 1.5) << kPi * 0.05 * 0.032 * 2.25;
+    QTest::newRow("square rotated and moved")
+        << posed(rheo::paperSquare(), Vec2(-1, 0.5), 0.3, 2.0) << 2.0 * 0.05 * 0.05 * 4.0;
   }
   void areaMatchesClosedForm() {
     QFETCH(ShapeSpec, shape);
     QFETCH(double, expected);
     const auto curve = rheo::makeCurve(shape);
-    QVERIFY2(relativeError(curve->area(), expected) < 1e-14,
-             qPrintable(QString::number(curve->area(), 'g', 17) + " vs " + QString::number(expected, 'g', 17)));
+    QVERIFY2(
+        relativeError(curve->area(), expected) < 1e-14,
+        qPrintable(QString::number(curve->area(), 'g', 17) + " vs " + QString::number(expected, 'g', 17)));
   }
 
   void paperAreasAreThePapersNumbers() {
@@ -236,7 +241,8 @@ private slots:
     // Equal arcs on a circle are equal chords.
     const std::vector<Vec2> p = circle->resampleArcLength(37);
     const double chord = 2.0 * 0.04 * std::sin(kPi / 37.0);
-    for (std::size_t k = 0; k < p.size(); ++k) QVERIFY(relativeError((p[(k + 1) % p.size()] - p[k]).norm(), chord) < 1e-12);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      QVERIFY(relativeError((p[(k + 1) % p.size()] - p[k]).norm(), chord) < 1e-12);
   }
 
   void ellipseArcLengthParametersMatchEllipticIntegrals() {
@@ -345,7 +351,8 @@ private slots:
       pts.emplace_back(0.05 * std::cos(t) * (1.0 + 0.1 * (k % 3)), 0.03 * std::sin(t));
     }
     const auto curve = rheo::makeCurve(bspline(pts, 1));
-    for (int k = 0; k < 49; ++k) QCOMPARE(curve->point(static_cast<double>(k) / 49.0), pts[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < 49; ++k)
+      QCOMPARE(curve->point(static_cast<double>(k) / 49.0), pts[static_cast<std::size_t>(k)]);
   }
 
   void uniformBSplineKnotValues() {
@@ -385,7 +392,8 @@ private slots:
   void centroidMatchesClosedForm_data() {
     QTest::addColumn<ShapeSpec>("shape");
     QTest::addColumn<Vec2>("expected");
-    QTest::newRow("ellipse moved") << posed(rheo::paperEllipse(), Vec2(0.3, -0.2), 0.5, 1.2) << Vec2(0.3, -0.2);
+    QTest::newRow("ellipse moved") << posed(rheo::paperEllipse(), Vec2(0.3, -0.2), 0.5, 1.2)
+                                   << Vec2(0.3, -0.2);
     QTest::newRow("star moved") << posed(star(5, 0.3), Vec2(-0.05, 0.02), 0.1, 1.0) << Vec2(-0.05, 0.02);
     QTest::newRow("triangle: mean of the vertices")
         << polygon({Vec2(0, 0), Vec2(0.1, 0), Vec2(0.02, 0.05)}) << Vec2(0.04, 0.05 / 3.0);
@@ -415,9 +423,9 @@ private slots:
     // A figure eight: a counter-clockwise lobe of area 4 and a clockwise one of 1 (net +3), crossing at 0.
     const std::vector<Vec2> eight = {Vec2(2, -2), Vec2(2, 2), Vec2(-1, -1), Vec2(-1, 1)};
     QTest::newRow("figure-eight polygon") << polygon(eight) << true;
-    QTest::newRow("figure-eight cubic") << bspline({Vec2(2, -2), Vec2(3, 0), Vec2(2, 2), Vec2(-1, -1),
-                                                    Vec2(-1.5, 0), Vec2(-1, 1)}, 3)
-                                        << true;
+    QTest::newRow("figure-eight cubic")
+        << bspline({Vec2(2, -2), Vec2(3, 0), Vec2(2, 2), Vec2(-1, -1), Vec2(-1.5, 0), Vec2(-1, 1)}, 3)
+        << true;
   }
   void selfIntersection() {
     QFETCH(ShapeSpec, shape);

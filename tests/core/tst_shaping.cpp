@@ -18,8 +18,9 @@ using paper_runs::settlingTime;
 using paper_runs::status;
 
 const Sample& sampleAt(const Recording& r, double t) {
-  return *std::min_element(r.samples.begin(), r.samples.end(),
-                           [t](const Sample& a, const Sample& b) { return std::abs(a.t - t) < std::abs(b.t - t); });
+  return *std::min_element(r.samples.begin(), r.samples.end(), [t](const Sample& a, const Sample& b) {
+    return std::abs(a.t - t) < std::abs(b.t - t);
+  });
 }
 
 double totalForce(const Sample& s) {
@@ -82,14 +83,16 @@ private slots:
         if (f.norm() > peak) peak = f.norm(), peakT = x.t;
     QVERIFY2(peak >= 10.0 && peak < 100.0, qPrintable(QString::number(peak)));
     QVERIFY2(peakT < 0.2, qPrintable(QString::number(peakT)));
-    const double f2 = totalForce(sampleAt(r, 2.0)), f20 = totalForce(sampleAt(r, 20.0)), f60 = totalForce(sampleAt(r, 60.0));
+    const double f2 = totalForce(sampleAt(r, 2.0)), f20 = totalForce(sampleAt(r, 20.0)),
+                 f60 = totalForce(sampleAt(r, 60.0));
     QVERIFY(f20 < f2 && f60 < f20);
     QVERIFY2(f60 < 0.1 * f2, qPrintable(QString("%1 vs %2").arg(f60).arg(f2)));
     // Once the contacts hold still the forces relax with the material: the e-folding time of the
     // summed contact force between 20 s and 60 s is the relaxation time (c1 + c2) / k1 = 16.0 s.
     const double tau = 40.0 / std::log(f20 / f60);
     const double relaxation = sim.scenario().plant.relaxationTime();
-    QVERIFY2(std::abs(tau - relaxation) < 0.05 * relaxation, qPrintable(QString("%1 s vs %2 s").arg(tau).arg(relaxation)));
+    QVERIFY2(std::abs(tau - relaxation) < 0.05 * relaxation,
+             qPrintable(QString("%1 s vs %2 s").arg(tau).arg(relaxation)));
     finalBoundaryError_[file] = r.samples.back().boundaryError;
   }
 

@@ -20,7 +20,9 @@ using namespace rheo;
 using namespace rheo::ui;
 
 namespace {
-double ellipseResidual(const Vec2& p, double a, double b) { return std::abs(std::pow(p.x() / a, 2) + std::pow(p.y() / b, 2) - 1.0); }
+double ellipseResidual(const Vec2& p, double a, double b) {
+  return std::abs(std::pow(p.x() / a, 2) + std::pow(p.y() / b, 2) - 1.0);
+}
 
 void clickTab(QTabWidget* tabs, int index) {
   QTabBar* bar = tabs->tabBar();
@@ -67,7 +69,8 @@ private slots:
     const Scenario& s = doc->scenario();
     const Mesh mesh = generateMesh(*makeCurve(s.initialShape), s.mesh);
     std::vector<Vec2> initial;
-    for (int k = 0; k < 12; ++k) initial.push_back(mesh.nodes[static_cast<std::size_t>(mesh.boundary[static_cast<std::size_t>(6 * k)])]);
+    for (int k = 0; k < 12; ++k)
+      initial.push_back(mesh.nodes[static_cast<std::size_t>(mesh.boundary[static_cast<std::size_t>(6 * k)])]);
     const PlanResult plan = planTargets(initial, *makeCurve(s.target), s.planner);
     for (std::size_t c = 0; c < 12; ++c) {
       QVERIFY((contacts[c].initial - initial[c]).norm() < 1e-15);
@@ -121,7 +124,7 @@ private slots:
     QCOMPARE(after.node, mesh.boundary[8]);
     QVERIFY(ellipseResidual(after.target, 0.05, 0.032) < 1e-9);
     QVERIFY((after.target - before.target).norm() > 1e-3);  // re-planned for the new place
-    QCOMPARE(doc->undoStack()->count(), undoBefore + 1);  // one gesture, one undo step
+    QCOMPARE(doc->undoStack()->count(), undoBefore + 1);    // one gesture, one undo step
     doc->undoStack()->undo();
     QVERIFY(doc->scenario().actuators.nodes.empty());
     QCOMPARE(doc->preview().contacts[1].node, before.node);

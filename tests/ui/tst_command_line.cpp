@@ -13,28 +13,35 @@ class CommandLineTest : public QObject {
 
 private slots:
   void parsesTheExportCommand() {
-    const CommandLine cl = parseCommandLine({QStringLiteral("--scenario"), QStringLiteral("a.json"), QStringLiteral("--run-to"),
-                                             QStringLiteral("2.5"), QStringLiteral("--export"), QStringLiteral("out")});
+    const CommandLine cl =
+        parseCommandLine({QStringLiteral("--scenario"), QStringLiteral("a.json"), QStringLiteral("--run-to"),
+                          QStringLiteral("2.5"), QStringLiteral("--export"), QStringLiteral("out")});
     QVERIFY(cl.error.isEmpty());
     QCOMPARE(cl.scenarios, QStringList{QStringLiteral("a.json")});
     QCOMPARE(cl.runTo.value_or(-1.0), 2.5);
     QCOMPARE(cl.exportDir, QStringLiteral("out"));
     QVERIFY(cl.exportMode());
-    const CommandLine inlineValues = parseCommandLine({QStringLiteral("--scenario=b.json"), QStringLiteral("--run-to=0")});
+    const CommandLine inlineValues =
+        parseCommandLine({QStringLiteral("--scenario=b.json"), QStringLiteral("--run-to=0")});
     QCOMPARE(inlineValues.firstScenario(), QStringLiteral("b.json"));
     QCOMPARE(inlineValues.runTo.value_or(-1.0), 0.0);
     QVERIFY(!inlineValues.exportMode());
     QCOMPARE(parseCommandLine({QStringLiteral("c.json")}).firstScenario(), QStringLiteral("c.json"));
-    QCOMPARE(parseCommandLine({QStringLiteral("a.json"), QStringLiteral("--scenario"), QStringLiteral("b.json")}).scenarios.size(), 2);
+    QCOMPARE(
+        parseCommandLine({QStringLiteral("a.json"), QStringLiteral("--scenario"), QStringLiteral("b.json")})
+            .scenarios.size(),
+        2);
     QVERIFY(parseCommandLine({QStringLiteral("--version")}).version);
     QVERIFY(parseCommandLine({QStringLiteral("-platform"), QStringLiteral("offscreen")}).error.isEmpty());
   }
 
   void rejectsBadInput() {
     QVERIFY(!parseCommandLine({QStringLiteral("--run-to")}).error.isEmpty());
-    QVERIFY(parseCommandLine({QStringLiteral("--run-to"), QStringLiteral("-1")}).error.contains(QStringLiteral("seconds")));
+    QVERIFY(parseCommandLine({QStringLiteral("--run-to"), QStringLiteral("-1")})
+                .error.contains(QStringLiteral("seconds")));
     QVERIFY(!parseCommandLine({QStringLiteral("--run-to"), QStringLiteral("inf")}).error.isEmpty());
-    QVERIFY(parseCommandLine({QStringLiteral("--export"), QStringLiteral("d")}).error.contains(QStringLiteral("--scenario")));
+    QVERIFY(parseCommandLine({QStringLiteral("--export"), QStringLiteral("d")})
+                .error.contains(QStringLiteral("--scenario")));
     QVERIFY(parseCommandLine({QStringLiteral("--bogus")}).error.contains(QStringLiteral("--bogus")));
   }
 
@@ -46,11 +53,13 @@ private slots:
     qputenv("RHEOSHAPE_SCENARIO_DIR", QFile::encodeName(dir.path()));
     QCOMPARE(scenarioDirectoryCandidates().first(), dir.path());
     QCOMPARE(scenarioDirectory(), QDir(dir.path()).absolutePath());
-    QCOMPARE(exampleScenarioFiles(), (QStringList{dir.filePath(QStringLiteral("a.json")), dir.filePath(QStringLiteral("b.json"))}));
+    QCOMPARE(exampleScenarioFiles(),
+             (QStringList{dir.filePath(QStringLiteral("a.json")), dir.filePath(QStringLiteral("b.json"))}));
     QVERIFY(defaultScenarioFile().isEmpty());
     // Without it: the source tree's resources/scenarios (this build is not installed).
     qunsetenv("RHEOSHAPE_SCENARIO_DIR");
-    QCOMPARE(scenarioDirectory(), QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios")).absolutePath());
+    QCOMPARE(scenarioDirectory(),
+             QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR "/resources/scenarios")).absolutePath());
     QVERIFY(defaultScenarioFile().endsWith(QStringLiteral("default.json")));
   }
 };

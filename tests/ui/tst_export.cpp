@@ -28,7 +28,8 @@ QString executable() {
 }
 
 QString scenarioPath(const char* name) {
-  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR)).absoluteFilePath(QStringLiteral("resources/scenarios/%1").arg(QString::fromLatin1(name)));
+  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR))
+      .absoluteFilePath(QStringLiteral("resources/scenarios/%1").arg(QString::fromLatin1(name)));
 }
 
 QByteArray readAll(const QString& path) {
@@ -48,7 +49,8 @@ Result run(const QStringList& args) {
   p.setProcessEnvironment(env);
   p.start(executable(), args);
   if (!p.waitForFinished(600000)) return {};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, p.readAllStandardOutput(), p.readAllStandardError()};
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, p.readAllStandardOutput(),
+          p.readAllStandardError()};
 }
 }  // namespace
 
@@ -70,8 +72,8 @@ private slots:
     QTemporaryDir dir;
     const QString out = dir.filePath(QStringLiteral("export"));
     const QString scenario = scenarioPath("default.json");
-    const Result r = run({QStringLiteral("--scenario"), scenario, QStringLiteral("--run-to"), QStringLiteral("2"),
-                          QStringLiteral("--export"), out});
+    const Result r = run({QStringLiteral("--scenario"), scenario, QStringLiteral("--run-to"),
+                          QStringLiteral("2"), QStringLiteral("--export"), out});
     QVERIFY2(r.exitCode == 0, r.err.constData());
 
     for (const char* name : {"window.png", "scene.png", "scene.svg", "rms.png", "rms.svg", "forces.png",
@@ -87,7 +89,8 @@ private slots:
     for (int y = 0; y < window.height(); y += 7)
       for (int x = 0; x < window.width(); x += 7) colours.insert(window.pixel(x, y));
     QVERIFY2(colours.size() > 50, "the window picture looks blank");
-    for (const char* name : {"scene.png", "rms.png", "forces.png"}) QVERIFY(!QImage(QDir(out).filePath(QString::fromLatin1(name))).isNull());
+    for (const char* name : {"scene.png", "rms.png", "forces.png"})
+      QVERIFY(!QImage(QDir(out).filePath(QString::fromLatin1(name))).isNull());
     for (const char* name : {"scene.svg", "rms.svg", "forces.svg"}) {
       const QByteArray svg = readAll(QDir(out).filePath(QString::fromLatin1(name)));
       QVERIFY(svg.contains("<svg"));
@@ -100,10 +103,14 @@ private slots:
     Simulation reference(loadScenario(QFile::encodeName(scenario).toStdString()));
     reference.advanceTo(2.0);
     QCOMPARE(reference.time(), 2.0);
-    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("timeseries.csv"))), QByteArray::fromStdString(timeseriesCsv(reference)));
-    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("forces.csv"))), QByteArray::fromStdString(forcesCsv(reference)));
-    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("shapes.csv"))), QByteArray::fromStdString(shapesCsv(reference)));
-    auto summary = nlohmann::json::parse(readAll(QDir(out).filePath(QStringLiteral("summary.json"))).toStdString());
+    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("timeseries.csv"))),
+             QByteArray::fromStdString(timeseriesCsv(reference)));
+    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("forces.csv"))),
+             QByteArray::fromStdString(forcesCsv(reference)));
+    QCOMPARE(readAll(QDir(out).filePath(QStringLiteral("shapes.csv"))),
+             QByteArray::fromStdString(shapesCsv(reference)));
+    auto summary =
+        nlohmann::json::parse(readAll(QDir(out).filePath(QStringLiteral("summary.json"))).toStdString());
     auto expected = nlohmann::json::parse(summaryJson(reference, RunInfo{reference.scenario().name, 0.0}));
     QVERIFY(summary["wall_s"].get<double>() > 0.0);
     summary.erase("wall_s");
@@ -115,8 +122,9 @@ private slots:
 
   void badInputExitsTwo() {
     QTemporaryDir dir;
-    const Result missing = run({QStringLiteral("--scenario"), dir.filePath(QStringLiteral("nope.json")),
-                                QStringLiteral("--run-to"), QStringLiteral("1"), QStringLiteral("--export"), dir.path()});
+    const Result missing =
+        run({QStringLiteral("--scenario"), dir.filePath(QStringLiteral("nope.json")),
+             QStringLiteral("--run-to"), QStringLiteral("1"), QStringLiteral("--export"), dir.path()});
     QCOMPARE(missing.exitCode, 2);
     QVERIFY(!missing.err.isEmpty());
 
@@ -126,14 +134,17 @@ private slots:
     text.replace("\"k1_N_per_m\": 460", "\"k1_N_per_m\": -460");
     bad.write(text);
     bad.close();
-    const Result invalid = run({QStringLiteral("--scenario"), bad.fileName(), QStringLiteral("--run-to"),
-                                QStringLiteral("1"), QStringLiteral("--export"), dir.filePath(QStringLiteral("o"))});
+    const Result invalid =
+        run({QStringLiteral("--scenario"), bad.fileName(), QStringLiteral("--run-to"), QStringLiteral("1"),
+             QStringLiteral("--export"), dir.filePath(QStringLiteral("o"))});
     QCOMPARE(invalid.exitCode, 2);
     QVERIFY2(invalid.err.contains("k1_N_per_m"), invalid.err.constData());  // names the field
     QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("o/window.png"))));
 
     QCOMPARE(run({QStringLiteral("--scenario"), scenarioPath("default.json"), QStringLiteral("--run-to"),
-                  QStringLiteral("soon"), QStringLiteral("--export"), dir.path()}).exitCode, 2);
+                  QStringLiteral("soon"), QStringLiteral("--export"), dir.path()})
+                 .exitCode,
+             2);
     QCOMPARE(run({QStringLiteral("--export"), dir.path()}).exitCode, 2);
     QCOMPARE(run({QStringLiteral("--frobnicate")}).exitCode, 2);
   }

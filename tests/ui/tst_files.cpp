@@ -4,21 +4,21 @@
 #include "core/scenario.h"
 #include "ui/main_window.h"
 #include "ui/plots_panel.h"
-#include "ui/simulation_controller.h"
-#include "ui/time_series_plot.h"
 #include "ui/recent_files.h"
 #include "ui/scenario_document.h"
 #include "ui/scenario_locator.h"
 #include "ui/shape_presets.h"
+#include "ui/simulation_controller.h"
+#include "ui/time_series_plot.h"
 
 #include <QAbstractButton>
 #include <QAction>
 #include <QDir>
+#include <QDockWidget>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProcess>
-#include <QDockWidget>
 #include <QSettings>
 #include <QSlider>
 #include <QTemporaryDir>
@@ -30,7 +30,8 @@ using namespace rheo::ui;
 
 namespace {
 QString sourceScenario(const QString& name) {
-  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR)).absoluteFilePath(QStringLiteral("resources/scenarios/") + name);
+  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR))
+      .absoluteFilePath(QStringLiteral("resources/scenarios/") + name);
 }
 void write(const QString& path, const QByteArray& text) {
   QFile f(path);
@@ -138,7 +139,8 @@ private slots:
       const QString message = printed.mid(prefix.size());
       QVERIFY(!w.openFile(path, false));
       QVERIFY2(w.lastError().contains(message),
-               qPrintable(QStringLiteral("%1: the window says\n%2\nthe CLI says\n%3").arg(QLatin1String(what), w.lastError(), message)));
+               qPrintable(QStringLiteral("%1: the window says\n%2\nthe CLI says\n%3")
+                              .arg(QLatin1String(what), w.lastError(), message)));
       if (w.errorBox()) w.errorBox()->close();
     }
   }
@@ -162,7 +164,8 @@ private slots:
     QVERIFY(w.saveTo(path));
     QVERIFY(!doc->isDirty());
     QCOMPARE(doc->fileName(), QFileInfo(path).absoluteFilePath());
-    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{QStringLiteral("mine.json")});  // no temp left
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files),
+             QStringList{QStringLiteral("mine.json")});  // no temp left
 
     MainWindow other;
     QVERIFY(other.openFile(path));
@@ -181,7 +184,8 @@ private slots:
     QVERIFY(examples);
     emit examples->aboutToShow();
     QCOMPARE(examples->actions().size(), files.size());
-    for (QAction* a : examples->actions()) QVERIFY2(!a->text().contains(QStringLiteral("invalid")), qPrintable(a->text()));
+    for (QAction* a : examples->actions())
+      QVERIFY2(!a->text().contains(QStringLiteral("invalid")), qPrintable(a->text()));
     // Opening an example makes an untitled copy: saving must not write into the bundled folder.
     QAction* square36 = nullptr;
     for (QAction* a : examples->actions())
@@ -256,7 +260,8 @@ private slots:
   void defaultScenarioIsTheBundledOne() {
     MainWindow w;
     w.openDefaultScenario();
-    const Scenario expected = loadScenario(QFile::encodeName(sourceScenario(QStringLiteral("default.json"))).toStdString());
+    const Scenario expected =
+        loadScenario(QFile::encodeName(sourceScenario(QStringLiteral("default.json"))).toStdString());
     QCOMPARE(scenarioToJson(w.document()->scenario()), scenarioToJson(expected));
     QCOMPARE(defaultScenarioFile(), sourceScenario(QStringLiteral("default.json")));
   }

@@ -65,7 +65,8 @@ private slots:
     QCOMPARE(data.size(), qsizetype(expected.size()));
     QCOMPARE(data.last().x(), expected.back().t);
     QCOMPARE(data.last().y(), expected.back().rmsError);  // exactly: same scenario, same engine
-    for (qsizetype i = 0; i < data.size(); ++i) QCOMPARE(data[i].y(), expected[static_cast<std::size_t>(i)].rmsError);
+    for (qsizetype i = 0; i < data.size(); ++i)
+      QCOMPARE(data[i].y(), expected[static_cast<std::size_t>(i)].rmsError);
     w.plots()->rmsPlot()->refreshNow();
     QCOMPARE(rms->displayedData(QStringLiteral("rms")).last().y(), expected.back().rmsError);
     // The paper's behaviour at the contacts: the error has fallen by orders of magnitude in 2 s.

@@ -127,10 +127,10 @@ private slots:
   }
 
   void scaleBarLengthsAreRoundMillimetres() {
-    QCOMPARE(niceScaleBarLength(4000.0, 110.0), 0.02);   // 110 px = 27.5 mm -> 20 mm
-    QCOMPARE(niceScaleBarLength(1000.0, 110.0), 0.1);    // 110 mm -> 100 mm
-    QCOMPARE(niceScaleBarLength(25000.0, 110.0), 0.002); // 4.4 mm -> 2 mm
-    QCOMPARE(niceScaleBarLength(8000.0, 110.0), 0.01);   // 13.75 mm -> 10 mm
+    QCOMPARE(niceScaleBarLength(4000.0, 110.0), 0.02);    // 110 px = 27.5 mm -> 20 mm
+    QCOMPARE(niceScaleBarLength(1000.0, 110.0), 0.1);     // 110 mm -> 100 mm
+    QCOMPARE(niceScaleBarLength(25000.0, 110.0), 0.002);  // 4.4 mm -> 2 mm
+    QCOMPARE(niceScaleBarLength(8000.0, 110.0), 0.01);    // 13.75 mm -> 10 mm
   }
 };
 

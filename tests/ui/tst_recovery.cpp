@@ -41,7 +41,8 @@ QString executable() {
 }
 
 QString scenarioPath(const QString& name) {
-  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR)).absoluteFilePath(QStringLiteral("resources/scenarios/") + name);
+  return QDir(QStringLiteral(RHEOSHAPE_SOURCE_DIR))
+      .absoluteFilePath(QStringLiteral("resources/scenarios/") + name);
 }
 
 QByteArray readAll(const QString& path) {
@@ -51,7 +52,9 @@ QByteArray readAll(const QString& path) {
 
 // The entry folders under root (each holds an entry.json once written).
 QStringList entries(const QString& root) { return QDir(root).entryList(QDir::Dirs | QDir::NoDotAndDotDot); }
-QStringList lockFiles(const QString& root) { return QDir(root).entryList({QStringLiteral("*.lock")}, QDir::Files); }
+QStringList lockFiles(const QString& root) {
+  return QDir(root).entryList({QStringLiteral("*.lock")}, QDir::Files);
+}
 
 nlohmann::json entryJson(const QString& entryDir) {
   const QByteArray text = readAll(QDir(entryDir).filePath(QStringLiteral("entry.json")));
@@ -70,7 +73,8 @@ void makeDirtyAndSave(MainWindow& w, int actuators) {
 // Copies an entry folder under a new name with no lock: what a crashed instance leaves.
 void copyAsStale(const QString& from, const QString& to) {
   QVERIFY(QDir().mkpath(to));
-  for (const QString& name : QDir(from).entryList(QDir::Files)) QVERIFY(QFile::copy(QDir(from).filePath(name), QDir(to).filePath(name)));
+  for (const QString& name : QDir(from).entryList(QDir::Files))
+    QVERIFY(QFile::copy(QDir(from).filePath(name), QDir(to).filePath(name)));
 }
 }  // namespace
 
@@ -109,9 +113,11 @@ private slots:
     env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
     env.insert(QStringLiteral("RHEOSHAPE_AUTOSAVE_MS"), QStringLiteral("100"));
     env.insert(QStringLiteral("RHEOSHAPE_RECOVERY_DIR"), root);
-    env.insert(QStringLiteral("XDG_CONFIG_HOME"), tmp_.filePath(QStringLiteral("child-config")));  // not the user's settings
+    env.insert(QStringLiteral("XDG_CONFIG_HOME"),
+               tmp_.filePath(QStringLiteral("child-config")));  // not the user's settings
     child.setProcessEnvironment(env);
-    child.start(executable(), {QStringLiteral("--scenario"), file, QStringLiteral("--run-to"), QString::number(kRunTo)});
+    child.start(executable(),
+                {QStringLiteral("--scenario"), file, QStringLiteral("--run-to"), QString::number(kRunTo)});
     QVERIFY(child.waitForStarted());
 
     // Wait until the entry holds the run at its target time.
@@ -124,7 +130,8 @@ private slots:
       QVERIFY2(child.state() == QProcess::Running, child.readAllStandardError().constData());
       for (const QString& id : entries(root)) {
         entry = entryJson(QDir(root).filePath(id));
-        if (entry.is_object() && entry["run"].is_object() && entry["run"]["last_t_s"].get<double>() > kRunTo - 0.011)
+        if (entry.is_object() && entry["run"].is_object() &&
+            entry["run"]["last_t_s"].get<double>() > kRunTo - 0.011)
           entryDir = QDir(root).filePath(id);
       }
       if (!entryDir.isEmpty()) break;
@@ -132,7 +139,7 @@ private slots:
     QVERIFY2(!entryDir.isEmpty(), "the child never autosaved its run");
     QCOMPARE(QString::fromStdString(entry["original_path"].get<std::string>()), file);
     QCOMPARE(entry["dirty"].get<bool>(), false);  // only the run is unsaved
-    child.kill();  // SIGKILL: no destructor, no clean-up
+    child.kill();                                 // SIGKILL: no destructor, no clean-up
     QVERIFY(child.waitForFinished());
     QCOMPARE(child.exitStatus(), QProcess::CrashExit);
     QCOMPARE(lockFiles(root).size(), 1);  // left behind by the dead process
@@ -141,8 +148,9 @@ private slots:
     entry = entryJson(entryDir);
     Recording written;
     try {
-      written = loadRecording(
-          QFile::encodeName(QDir(entryDir).filePath(QString::fromStdString(entry["run"]["file"].get<std::string>()))).toStdString());
+      written = loadRecording(QFile::encodeName(QDir(entryDir).filePath(QString::fromStdString(
+                                                    entry["run"]["file"].get<std::string>())))
+                                  .toStdString());
     } catch (const std::exception& e) {
       QFAIL(e.what());
     }
@@ -166,7 +174,8 @@ private slots:
 
     // The scenario, as a modified document that keeps its file.
     ScenarioDocument* doc = w.document();
-    QCOMPARE(scenarioToJson(doc->scenario()), scenarioToJson(loadScenario(QFile::encodeName(file).toStdString())));
+    QCOMPARE(scenarioToJson(doc->scenario()),
+             scenarioToJson(loadScenario(QFile::encodeName(file).toStdString())));
     QVERIFY(doc->isDirty());
     QVERIFY(doc->isRecovered());
     QCOMPARE(doc->fileName(), file);
@@ -181,14 +190,16 @@ private slots:
     QCOMPARE(restored.samples.back().rmsError, written.samples.back().rmsError);
     QCOMPARE(restored.frames.size(), written.frames.size());
     QCOMPARE(controller->time(), written.samples.back().t);
-    QCOMPARE(w.plots()->rmsPlot()->traceData(QStringLiteral("rms")).size(), qsizetype(written.samples.size()));
+    QCOMPARE(w.plots()->rmsPlot()->traceData(QStringLiteral("rms")).size(),
+             qsizetype(written.samples.size()));
     QVERIFY(w.replayBar()->slider()->isEnabled());
     QCOMPARE(w.replayBar()->slider()->maximum(), int(written.frames.size()) - 1);
 
     // The export writes the restored rows.
     const QString out = tmp_.filePath(QStringLiteral("restored-export"));
     QCOMPARE(w.exportRunData(out), QString());
-    const QList<QByteArray> rows = readAll(QDir(out).filePath(QStringLiteral("timeseries.csv"))).trimmed().split('\n');
+    const QList<QByteArray> rows =
+        readAll(QDir(out).filePath(QStringLiteral("timeseries.csv"))).trimmed().split('\n');
     QCOMPARE(rows.size(), qsizetype(written.samples.size()) + 1);  // and the header
     const QList<QByteArray> last = rows.back().split(',');
     QCOMPARE(std::strtod(last[0].constData(), nullptr), written.samples.back().t);
@@ -257,7 +268,7 @@ private slots:
       QVERIFY(!w.offerRecovery());
       QCOMPARE(offers, 1);
       QCOMPARE(scenarioToJson(w.document()->scenario()), before);  // nothing was loaded
-      QCOMPARE(lockFiles(root), QStringList());                     // Later unlocks what it looked at
+      QCOMPARE(lockFiles(root), QStringList());                    // Later unlocks what it looked at
       QCOMPARE(QFileInfo::exists(stale), choice == RecoveryChoice::Later);
     }
   }
@@ -274,7 +285,8 @@ private slots:
     });
     QVERIFY(!second.offerRecovery());
     QCOMPARE(offers, 0);
-    QVERIFY(QFileInfo::exists(QDir(live.autosave()->store().directory()).filePath(QStringLiteral("entry.json"))));
+    QVERIFY(
+        QFileInfo::exists(QDir(live.autosave()->store().directory()).filePath(QStringLiteral("entry.json"))));
   }
 
   void unreadableEntryCanOnlyBeDiscarded() {

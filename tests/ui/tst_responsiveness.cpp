@@ -52,7 +52,10 @@ private slots:
     const auto stillRunning = [&] {
       return controller->state() == SimulationController::State::Running && controller->time() < 200.0;
     };
-    QVERIFY2(stillRunning(), qPrintable(QStringLiteral("state %1, t = %2 s: %3").arg(int(controller->state())).arg(controller->time()).arg(controller->message())));
+    QVERIFY2(stillRunning(), qPrintable(QStringLiteral("state %1, t = %2 s: %3")
+                                            .arg(int(controller->state()))
+                                            .arg(controller->time())
+                                            .arg(controller->message())));
     double t = controller->time();
     int handled = 0;
 
@@ -67,8 +70,9 @@ private slots:
     // 2. The wheel over the scene zooms it.
     SceneView* scene = w.sceneView();
     const double zoom = scene->view().pixelsPerMetre;
-    QWheelEvent wheel(QPointF(scene->width() / 2.0, scene->height() / 2.0), scene->mapToGlobal(QPointF(scene->width() / 2.0, scene->height() / 2.0)),
-                      QPoint(), QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent wheel(QPointF(scene->width() / 2.0, scene->height() / 2.0),
+                      scene->mapToGlobal(QPointF(scene->width() / 2.0, scene->height() / 2.0)), QPoint(),
+                      QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(scene, &wheel);
     QVERIFY(scene->view().pixelsPerMetre > 1.3 * zoom);
     QVERIFY(stillRunning());
@@ -84,7 +88,8 @@ private slots:
     // 4. A click on an actuator adds its force trace, live.
     const int traces = w.plots()->forcesPlot()->traceKeys().size();
     const Contact c = doc->preview().contacts[18];
-    const QPoint at = scene->widgetPosition(scene->content().nodes[static_cast<std::size_t>(c.node)]).toPoint();
+    const QPoint at =
+        scene->widgetPosition(scene->content().nodes[static_cast<std::size_t>(c.node)]).toPoint();
     QTest::mouseClick(scene, Qt::LeftButton, {}, at);
     QCOMPARE(w.plots()->forcesPlot()->traceKeys().size(), traces + 1);
     QVERIFY(stillRunning());
@@ -95,7 +100,8 @@ private slots:
     QSignalSpy readout(rms, &TimeSeriesPlot::hoverReadoutChanged);
     const QPoint inside = rms->mapFromScene(rms->chart()->mapToScene(rms->chart()->plotArea().center()));
     QTest::mouseMove(rms, inside);
-    QMouseEvent move(QEvent::MouseMove, QPointF(inside), rms->mapToGlobal(QPointF(inside)), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(inside), rms->mapToGlobal(QPointF(inside)), Qt::NoButton,
+                     Qt::NoButton, Qt::NoModifier);
     QApplication::sendEvent(rms->viewport(), &move);
     QVERIFY(readout.count() >= 1);
     QVERIFY(readout.last().first().toString().startsWith(QStringLiteral("t = ")));
@@ -111,7 +117,6 @@ private slots:
     QVERIFY(controller->speed() < before);
     QVERIFY(stillRunning());
     ++handled;
-
 
     // The run went on meanwhile, and the plots kept filling.
     QTRY_VERIFY(controller->time() > t);

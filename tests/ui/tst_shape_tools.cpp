@@ -75,14 +75,16 @@ private slots:
   }
 
   void csvRoundTripsExactly() {
-    const std::vector<Vec2> points = {{0.1, 0.0}, {1.0 / 3.0, 0.2}, {-0.05, 1e-17}, {0.0, -0.123456789012345678}};
+    const std::vector<Vec2> points = {
+        {0.1, 0.0}, {1.0 / 3.0, 0.2}, {-0.05, 1e-17}, {0.0, -0.123456789012345678}};
     const std::string csv = shapePointsToCsv(points);
     QVERIFY(csv.rfind("x_m,y_m\n", 0) == 0);
     QCOMPARE(parseShapePointsCsv(csv), points);
   }
 
   void csvParsingIsForgivingButNotSilent() {
-    const auto parsed = parseShapePointsCsv("# exported by hand\r\nx,y\r\n0.05;0\r\n\r\n0,0.05\r\n-0.05, 0\r\n");
+    const auto parsed =
+        parseShapePointsCsv("# exported by hand\r\nx,y\r\n0.05;0\r\n\r\n0,0.05\r\n-0.05, 0\r\n");
     QCOMPARE(parsed.size(), std::size_t(3));
     QCOMPARE(parsed[2], Vec2(-0.05, 0.0));
     try {
@@ -105,7 +107,8 @@ private slots:
     // Export then import gives back the posed control points of a polygon.
     ShapeSpec posed = spec;
     posed.center = Vec2(0.01, 0.02);
-    const ShapeSpec back = shapeFromImportedPoints(parseShapePointsCsv(shapePointsToCsv(exportPointsOf(posed))), false);
+    const ShapeSpec back =
+        shapeFromImportedPoints(parseShapePointsCsv(shapePointsToCsv(exportPointsOf(posed))), false);
     QVERIFY(std::abs(areaOf(back) - areaOf(posed)) < 1e-15);
     QVERIFY((back.points[0] - posedPoint(posed, posed.points[0])).norm() < 1e-15);
     // A smooth shape exports 72 points on its curve.
@@ -136,7 +139,8 @@ private slots:
     const Scenario moved = withActuatorMoved(s, mesh, contacts, 3, toNode);
     QCOMPARE(moved.actuators.nodes.size(), std::size_t(12));
     QCOMPARE(moved.actuators.nodes[3], from + 2);
-    for (int c : {0, 1, 2, 4, 11}) QCOMPARE(moved.actuators.nodes[c], actuatorNodeEntry(mesh, contacts[c].node));
+    for (int c : {0, 1, 2, 4, 11})
+      QCOMPARE(moved.actuators.nodes[c], actuatorNodeEntry(mesh, contacts[c].node));
     const Simulation after(moved, SetupMode::Preview);
     QCOMPARE(after.contacts()[3].node, toNode);
     QCOMPARE(after.contacts()[4].node, contacts[4].node);

@@ -92,7 +92,8 @@ private slots:
     SimulationController controller;
     QSignalSpy loaded(&controller, &SimulationController::loaded);
     Scenario s = shortScenario();
-    s.integrator.tEnd = 3600.0;  // s: a run that cannot finish while the test pauses and plays (30 s takes ~50 ms)
+    s.integrator.tEnd =
+        3600.0;  // s: a run that cannot finish while the test pauses and plays (30 s takes ~50 ms)
     controller.load(s);
     QVERIFY(loaded.wait(60000));
     controller.play();
