@@ -6,7 +6,7 @@ packages=(
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libxkbcommon-dev qt6-qpa-plugins
   libeigen3-dev libnlopt-cxx-dev libbox2d-dev nlohmann-json3-dev libsundials-dev libsuitesparse-dev
   libbenchmark-dev xvfb xauth imagemagick fonts-dejavu-core
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format clang-tidy
 )
 missing=()
 for p in "${packages[@]}"; do
