@@ -13,12 +13,7 @@ struct ReducedNewtonSolver::Klu {
   klu_common common{};
   klu_symbolic* symbolic = nullptr;
   klu_numeric* numeric = nullptr;
-  Klu() {
-    klu_defaults(&common);
-    // Plain partial pivoting: KLU's default (prefer the diagonal unless it is 1000 times smaller)
-    // loses two digits on the robust loop's K, whose held-node rows carry gains near 1e7 1/s^2.
-    common.tol = 1.0;
-  }
+  Klu() { klu_defaults(&common); }
   ~Klu() {
     if (numeric) klu_free_numeric(&numeric, &common);
     if (symbolic) klu_free_symbolic(&symbolic, &common);
@@ -169,22 +164,37 @@ bool ReducedNewtonSolver::setup(const Eigen::Map<const Sparse>& A) {
 
 bool ReducedNewtonSolver::factor() {
   Klu& klu = *klu_;
-  // Refactor with the old pivot order while gamma stays within a factor of 10 of the gamma that
-  // order was chosen for (K ~ I for tiny gamma, so its pivots say little about K at large gamma),
-  // and while KLU's condition estimate stays sane (SUNDIALS' own KLU solver makes the same test).
-  if (klu.numeric && !(gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_))
-    klu_free_numeric(&klu.numeric, &klu.common);
-  if (klu.numeric) {
-    const bool refactored =
-        klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
-        klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1;
-    static const double threshold = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
-    if (refactored && klu.common.rcond >= threshold) return true;
-    klu_free_numeric(&klu.numeric, &klu.common);
-  }
-  klu.numeric = klu_factor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, &klu.common);
+  // Soundness tests of a factorisation: KLU's condition estimate (SUNDIALS' own test in its KLU solver)
+  // and its reciprocal pivot growth.
+  static const double minCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
+  constexpr double minGrowth = 0.1;  // sound factors of K show 0.6 - 1; a bad pivot order 0.008
+  const auto conditioned = [&] {
+    return klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1 && klu.common.rcond >= minCondition;
+  };
+  const auto lowGrowth = [&] {
+    return klu_rgrowth(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
+           klu.common.rgrowth >= minGrowth;
+  };
+  // Refactor with the old pivot order while gamma stays within a factor of 10 of the gamma that order
+  // was chosen for (K ~ I for tiny gamma, so its pivots say little about K at large gamma).
+  if (klu.numeric && gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_ &&
+      klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
+      conditioned())
+    return true;
+  if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
+  // From scratch: KLU's default pivoting first (it prefers the diagonal, which keeps the fill low), plain
+  // partial pivoting when that grows the pivots (the robust loop's K, whose held-node rows carry gains
+  // near 1e7 1/s^2, loses two digits otherwise).
+  // Once that happened, this system gets partial pivoting from then on: its later K are alike.
   pivotGamma_ = gamma_;
-  return klu.numeric != nullptr && klu.common.status == KLU_OK;
+  for (;;) {
+    klu.common.tol = partialPivoting_ ? 1.0 : 0.001;
+    klu.numeric = klu_factor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, &klu.common);
+    if (klu.numeric == nullptr || klu.common.status != KLU_OK) return false;
+    if (partialPivoting_ || (lowGrowth() && conditioned())) return true;
+    klu_free_numeric(&klu.numeric, &klu.common);
+    partialPivoting_ = true;
+  }
 }
 
 void ReducedNewtonSolver::solve(double* r) const {

@@ -75,8 +75,9 @@ private:
   // Values of the last setup.
   std::vector<double> a_;  // A's values
   double gamma_ = 0.0;
-  double pivotGamma_ = 0.0;   // the gamma of the last factorisation from scratch
-  std::vector<double> dInv_;  // 1 / A_ss,kk
+  double pivotGamma_ = 0.0;       // the gamma of the last factorisation from scratch
+  bool partialPivoting_ = false;  // KLU's diagonal preference grew the pivots once: not used again
+  std::vector<double> dInv_;      // 1 / A_ss,kk
   std::vector<double> msvValue_;
   mutable std::vector<double> t_, dv_;
 };
