@@ -1,4 +1,4 @@
-// The interface stays responsive during a long run: while a 200 s run advances in the worker,
+// The interface stays responsive during a long run: while a 2000 s run advances in the worker,
 // input events sent to the window (clicks, keys, wheel, hover) are handled, and the run is still
 // going after each of them. Then pause stops it and a single step advances one frame period.
 // No frame-time or latency assertions: only that the events took effect while the run was live.
@@ -18,6 +18,8 @@
 using namespace rheo;
 using namespace rheo::ui;
 
+constexpr double kRunLength = 2000.0;  // s of simulated time
+
 class ResponsivenessTest : public QObject {
   Q_OBJECT
 
@@ -35,13 +37,14 @@ private slots:
     ScenarioDocument* doc = w.document();
     SimulationController* controller = w.controller();
     Scenario s = doc->scenario();
-    s.integrator.tEnd = 200.0;
-    doc->edit(s, QStringLiteral("200 s"));
+    s.integrator.tEnd = kRunLength;
+    doc->edit(s, QStringLiteral("long run"));
     QTRY_VERIFY(!controller->isLoading());
     QVERIFY2(controller->state() == SimulationController::State::Ready, qPrintable(controller->message()));
 
-    // 25x real time: the 200 s run lasts at least 8 s of wall time however fast the engine gets,
-    // so the events below all land while it is going. (Set with the slider, like a user.)
+    // 25x real time: the run lasts at least 80 s of wall time however fast the engine gets, so the
+    // events below all land while it is going, even under the sanitizers, where they take seconds.
+    // (Set with the slider, like a user.)
     QSlider* speed = w.findChild<QSlider*>(QStringLiteral("speedSlider"));
     speed->setFocus();
     QTest::keyClick(speed, Qt::Key_Home);
@@ -50,7 +53,7 @@ private slots:
     QTest::keyClick(&w, Qt::Key_F5);
     QTRY_VERIFY(controller->time() > 0.0);
     const auto stillRunning = [&] {
-      return controller->state() == SimulationController::State::Running && controller->time() < 200.0;
+      return controller->state() == SimulationController::State::Running && controller->time() < kRunLength;
     };
     QVERIFY2(stillRunning(), qPrintable(QStringLiteral("state %1, t = %2 s: %3")
                                             .arg(int(controller->state()))
@@ -132,7 +135,7 @@ private slots:
     const double paused = controller->time();
     QTest::qWait(300);
     QCOMPARE(controller->time(), paused);
-    QVERIFY(paused < 200.0);
+    QVERIFY(paused < kRunLength);
     // A single step (F7) advances exactly one frame period and pauses again.
     QTest::keyClick(&w, Qt::Key_F7);
     QTRY_VERIFY(controller->time() > paused);
