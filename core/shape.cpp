@@ -415,6 +415,11 @@ private:
   void locate(double sigma, int* span, double* t) const {
     const int n = static_cast<int>(posed_.size());
     double u = wrapUnit(sigma) * n;
+    if (!std::isfinite(u)) {  // a non-finite sigma: span 0, and the NaN goes on into the point
+      *span = 0;
+      *t = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
     const double nearest = std::round(u);
     if (std::abs(u - nearest) <= 4.0 * kEps * n) u = nearest;
     int j = static_cast<int>(std::floor(u));

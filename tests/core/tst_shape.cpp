@@ -121,6 +121,27 @@ class TestShape : public QObject {
   Q_OBJECT
 
 private slots:
+  // A non-finite sigma gives a non-finite point, never undefined behaviour (fuzz_shape
+  // found a NaN cast to int in the B-spline's span lookup; the sanitizer build runs this).
+  void nonFiniteSigmaGivesNonFinitePoints() {
+    const std::vector<ShapeSpec> shapes = {rheo::paperCircle(),
+                                           rheo::paperEllipse(),
+                                           rheo::paperSquare(),
+                                           superellipse(4.0),
+                                           star(5, 0.2),
+                                           polygon({Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)}),
+                                           bspline({Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}, 3)};
+    for (const ShapeSpec& spec : shapes) {
+      const auto curve = makeCurve(spec);
+      for (double sigma : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+        QVERIFY(!curve->point(sigma).allFinite());
+        (void)curve->tangent(sigma);  // may stay finite (a polygon's edge direction); must not be UB
+      }
+      QVERIFY(curve->point(0.25).allFinite());
+    }
+  }
+
   // ---- areas
   void areaMatchesClosedForm_data() {
     QTest::addColumn<ShapeSpec>("shape");
