@@ -143,8 +143,8 @@ private slots:
     QVERIFY(Eigen::MatrixXd(fresh).cwiseAbs().maxCoeff() > 0.0);
   }
 
-  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J, after
-  // factorisations from scratch and refactorisations with an earlier pivot order alike.
+  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J, as
+  // accurately as a sparse LU of the whole matrix, setup after setup.
   void reducedNewtonSolveSolvesTheWholeSystem_data() { jacobianAgainstFiniteDifferences_data(); }
   void reducedNewtonSolveSolvesTheWholeSystem() {
     QFETCH(bool, mismatch);
@@ -156,8 +156,7 @@ private slots:
     ReducedNewtonSolver solver(2 * dyn.nodeCount());
     std::mt19937 rng(5);
     std::normal_distribution<double> g;
-    // 1e-6 and 3e-3 factor from scratch (gamma moved by more than 10x); 5e-3 refactors with the pivot
-    // order of 3e-3; the last two use a second Jacobian at new values, refactored, then from scratch.
+    // One solver through several gammas and a second Jacobian at new values, as CVODE uses it.
     SparseMatrix J2;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 4).data(), J2), 0);
     const std::pair<double, const SparseMatrix*> setups[] = {
