@@ -28,6 +28,7 @@ struct StiffIntegrator::Impl {
   Sparse J;
   std::string lastMessage;
   std::unique_ptr<ReducedNewtonSolver> reduced;  // when the system has the mechanical structure
+  Vector derivativeScratch;  // localPolynomial(): one derivative of the whole state at a time
 
   // A direct linear solver for CVODE that factors the reduced system (core/reduced_newton_solver.h)
   // of the Newton matrix CVODE forms from our Jacobian.
@@ -192,7 +193,8 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   // degree `order`; its Taylor coefficients are those derivatives over k!.
   p.tn = tn;
   p.c.resize(static_cast<Eigen::Index>(p.components.size()), order + 1);
-  Vector dky(y_.size());
+  Vector& dky = impl_->derivativeScratch;
+  dky.resize(y_.size());
   N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), dky.data(), impl_->ctx);
   double factorial = 1.0;
   bool ok = true;

@@ -56,6 +56,18 @@ QStringList lockFiles(const QString& root) {
   return QDir(root).entryList({QStringLiteral("*.lock")}, QDir::Files);
 }
 
+// Closes the window, answering "Discard" to the unsaved-changes prompt: a normal exit leaves no entry
+// and no lock behind.
+void closeDiscardingLeavesNothing(rheo::ui::MainWindow& w, const QString& root) {
+  QTimer::singleShot(50, [] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
+      QTest::mouseClick(static_cast<QWidget*>(box->button(QMessageBox::Discard)), Qt::LeftButton);
+  });
+  QVERIFY(w.close());
+  QCOMPARE(entries(root), QStringList());
+  QCOMPARE(lockFiles(root), QStringList());
+}
+
 nlohmann::json entryJson(const QString& entryDir) {
   const QByteArray text = readAll(QDir(entryDir).filePath(QStringLiteral("entry.json")));
   return nlohmann::json::parse(text.constData(), text.constData() + text.size(), nullptr, false);
@@ -211,13 +223,8 @@ private slots:
     QVERIFY(entryJson(w.autosave()->store().directory())["dirty"].get<bool>());
 
     // Closing normally (discarding the recovered changes) leaves nothing behind.
-    QTimer::singleShot(50, [] {
-      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
-        QTest::mouseClick(static_cast<QWidget*>(box->button(QMessageBox::Discard)), Qt::LeftButton);
-    });
-    QVERIFY(w.close());
-    QCOMPARE(entries(root), QStringList());
-    QCOMPARE(lockFiles(root), QStringList());
+    closeDiscardingLeavesNothing(w, root);
+    if (QTest::currentTestFailed()) return;
   }
 
   void cleanCloseRemovesTheEntry() {
@@ -237,13 +244,8 @@ private slots:
     QCOMPARE(w.autosave()->saveNow(), QString());
     QCOMPARE(entries(root), QStringList());
     makeDirtyAndSave(w, 24);
-    QTimer::singleShot(50, [] {
-      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget()))
-        QTest::mouseClick(static_cast<QWidget*>(box->button(QMessageBox::Discard)), Qt::LeftButton);
-    });
-    QVERIFY(w.close());
-    QCOMPARE(entries(root), QStringList());
-    QCOMPARE(lockFiles(root), QStringList());
+    closeDiscardingLeavesNothing(w, root);
+    if (QTest::currentTestFailed()) return;
   }
 
   void discardDeletesAndLaterKeeps() {
