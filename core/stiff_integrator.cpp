@@ -137,6 +137,11 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
       CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS ||
       CVodeSetMaxOrd(im.mem, options.maxOrder) != CV_SUCCESS ||
+      // BDF of order 3 to 5 is unstable for modes near the imaginary axis. The robust loop's boundary
+      // layer (eq. 33, gain rho^2 / lambda) makes such modes in its reaching phase: without the
+      // detection CVODE stays at high order and shrinks the step to ~1e-7 s instead (Task 2 square,
+      // robust: 773 000 steps for the first 0.05 s, 3 500 with it). Relaxation runs are unaffected.
+      CVodeSetStabLimDet(im.mem, SUNTRUE) != CV_SUCCESS ||
       (options.setupEveryStep && CVodeSetLSetupFrequency(im.mem, 1) != CV_SUCCESS))
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }

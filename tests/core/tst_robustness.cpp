@@ -53,6 +53,24 @@ private slots:
     QVERIFY2(tNominal >= 10.0, qPrintable(QString::number(tNominal)));  // tens of seconds
     QVERIFY2(tRobust * 10.0 <= tNominal, qPrintable(QString("%1 vs %2").arg(tRobust).arg(tNominal)));
   }
+
+  // The reaching phase's boundary layer makes modes near the imaginary axis, where BDF of order 3-5
+  // is unstable. Without CVODE's stability limit detection the square run took 773 000 steps (two
+  // minutes) for its first 0.05 s on one machine and 13 000 on another; with it, about 3 500.
+  void reachingPhaseTakesFewSteps_data() {
+    QTest::addColumn<QString>("shape");
+    QTest::newRow("ellipse") << "ellipse";
+    QTest::newRow("square") << "square";
+  }
+  void reachingPhaseTakesFewSteps() {
+    QFETCH(QString, shape);
+    Scenario s = bundled("paper-task2-" + shape + "-robust.json");
+    s.integrator.tEnd = 0.05;
+    Simulation robust(s);
+    QCOMPARE(status(robust.run()), QString("ok"));
+    qInfo("%s: %ld steps for the first 0.05 s", qPrintable(shape), robust.steps());
+    QVERIFY2(robust.steps() < 10000, qPrintable(QString::number(robust.steps())));
+  }
 };
 
 QTEST_APPLESS_MAIN(TestRobustness)
