@@ -66,7 +66,7 @@ void perSimulatedSecond(benchmark::State& state) {
   }
   state.counters["nodes"] = nodes;
   state.counters["wall_per_sim_s"] = benchmark::Counter(
-      1.0 / s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+      s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(perSimulatedSecond)
     ->Arg(145)

@@ -6,5 +6,5 @@ target_link_libraries(rheoshape_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt_cxx box2d::box2d
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::KLU)
 rheoshape_warnings(rheoshape_core)

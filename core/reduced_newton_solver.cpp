@@ -1,64 +1,233 @@
 #include "core/reduced_newton_solver.h"
 
+#include <klu.h>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 namespace rheo {
 
-bool ReducedNewtonSolver::setup(const Eigen::Map<const Sparse>& A) {
-  const Eigen::Index n = n_, total = A.rows(), m = total - 2 * n;
-  if (A.cols() != total || m < 0) return false;
-  // The x rows must be [I  -gamma I  0]: checked, since the reduction relies on it; gamma read off.
-  gamma_ = 0.0;
-  const Sparse Ax = A.topRows(n);
-  for (Eigen::Index col = 0; col < Ax.outerSize(); ++col)
-    for (Sparse::InnerIterator it(Ax, col); it; ++it) {
-      if (it.col() == it.row()) {
-        if (it.value() != 1.0) return false;
-      } else if (it.col() == n + it.row()) {
-        if (gamma_ == 0.0) gamma_ = -it.value();
-        if (it.value() != -gamma_) return false;
-      } else if (it.value() != 0.0) {
-        return false;
-      }
-    }
-  if (!(gamma_ > 0.0)) return false;
-  const Sparse Av = A.middleRows(n, n);
-  const Sparse As = A.bottomRows(m);
-  const Sparse Avv = Av.middleCols(n, n);
-  Avx_ = Av.leftCols(n);
-  Avs_ = Av.rightCols(m);
-  Asx_ = As.leftCols(n);
-  const Sparse Asv = As.middleCols(n, n);
-  const Sparse Ass = As.rightCols(m);
-  dInv_ = Eigen::VectorXd::Ones(m);
-  for (Eigen::Index col = 0; col < Ass.outerSize(); ++col)
-    for (Sparse::InnerIterator it(Ass, col); it; ++it) {
-      if (it.row() != it.col()) {
-        if (it.value() != 0.0) return false;  // s_k' must not depend on another s
-        continue;
-      }
-      dInv_(col) = 1.0 / it.value();
-    }
-  Msv_ = gamma_ * Asx_ + Asv;
-  const Sparse coupling = Avs_ * dInv_.asDiagonal() * Msv_;
-  const Factor K = Factor(Avv + gamma_ * Avx_ - coupling);
-  if (K.nonZeros() != analyzedNonZeros_) {
-    lu_.analyzePattern(K);
-    analyzedNonZeros_ = K.nonZeros();
+struct ReducedNewtonSolver::Klu {
+  klu_common common{};
+  klu_symbolic* symbolic = nullptr;
+  klu_numeric* numeric = nullptr;
+  Klu() { klu_defaults(&common); }
+  ~Klu() {
+    if (numeric) klu_free_numeric(&numeric, &common);
+    if (symbolic) klu_free_symbolic(&symbolic, &common);
   }
-  lu_.factorize(K);
-  return lu_.info() == Eigen::Success;
+};
+
+ReducedNewtonSolver::ReducedNewtonSolver(int n) : n_(n), klu_(std::make_unique<Klu>()) {}
+ReducedNewtonSolver::~ReducedNewtonSolver() = default;
+
+bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
+  nonZeros_ = -1;  // until the analysis is complete
+  const std::int64_t n = n_, total = J.rows(), m = total - 2 * n;
+  if (J.cols() != total || m < 0 || !J.isCompressed()) return false;
+  xOne_.assign(n, -1);
+  mustBeZero_.clear();
+  vv_.clear();
+  vx_.clear();
+  vs_.clear();
+  msv_.clear();
+  states_.assign(m, InternalState{});
+  std::vector<std::vector<Entry>> vsOf(m);
+  std::vector<std::map<int, MsvEntry>> msvOf(m);
+  std::vector<std::int64_t> diagonal(m, -1);
+  const std::int64_t* outer = J.outerIndexPtr();
+  const std::int64_t* inner = J.innerIndexPtr();
+  for (std::int64_t c = 0; c < total; ++c)
+    for (std::int64_t p = outer[c]; p < outer[c + 1]; ++p) {
+      const std::int64_t r = inner[p];
+      if (r < n) {  // x rows: [0  I  0]
+        if (c == n + r)
+          xOne_[r] = p;
+        else
+          mustBeZero_.push_back(p);
+      } else if (r < 2 * n) {
+        const int i = static_cast<int>(r - n);
+        if (c < n)
+          vx_.push_back({p, i, static_cast<int>(c)});
+        else if (c < 2 * n)
+          vv_.push_back({p, i, static_cast<int>(c - n)});
+        else
+          vsOf[c - 2 * n].push_back({p, i, static_cast<int>(c - 2 * n)});
+      } else {
+        const std::int64_t k = r - 2 * n;
+        if (c < 2 * n) {
+          const int j = static_cast<int>(c < n ? c : c - n);
+          MsvEntry& e = msvOf[k].try_emplace(j, MsvEntry{j, -1, -1}).first->second;
+          (c < n ? e.sx : e.sv) = p;
+        } else if (c - 2 * n == k) {
+          diagonal[k] = p;
+        } else {
+          mustBeZero_.push_back(p);  // s_k' must not depend on another s
+        }
+      }
+    }
+  for (std::int64_t i = 0; i < n; ++i)
+    if (xOne_[i] < 0) return false;
+
+  // K's pattern: J_vv, J_vx, the diagonal, and the couplings through each internal state.
+  std::vector<std::vector<int>> rowsOfColumn(n);
+  for (const Entry& e : vv_) rowsOfColumn[e.col].push_back(e.row);
+  for (const Entry& e : vx_) rowsOfColumn[e.col].push_back(e.row);
+  for (int i = 0; i < n; ++i) rowsOfColumn[i].push_back(i);
+  for (std::int64_t k = 0; k < m; ++k)
+    for (const auto& [j, unused] : msvOf[k])
+      for (const Entry& e : vsOf[k]) rowsOfColumn[j].push_back(e.row);
+  kp_.assign(n + 1, 0);
+  ki_.clear();
+  for (std::int64_t j = 0; j < n; ++j) {
+    std::vector<int>& rows = rowsOfColumn[j];
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    ki_.insert(ki_.end(), rows.begin(), rows.end());
+    kp_[j + 1] = static_cast<int>(ki_.size());
+  }
+  const auto kPosition = [this](int i, int j) {
+    return static_cast<int>(std::lower_bound(ki_.begin() + kp_[j], ki_.begin() + kp_[j + 1], i) -
+                            ki_.begin());
+  };
+  kOfVv_.clear();
+  kOfVx_.clear();
+  kOfCoupling_.clear();
+  kOfDiagonal_.clear();
+  for (const Entry& e : vv_) kOfVv_.push_back(kPosition(e.row, e.col));
+  for (const Entry& e : vx_) kOfVx_.push_back(kPosition(e.row, e.col));
+  for (int i = 0; i < n; ++i) kOfDiagonal_.push_back(kPosition(i, i));
+  for (std::int64_t k = 0; k < m; ++k) {
+    InternalState& s = states_[k];
+    s.diagonal = diagonal[k];
+    s.begin = static_cast<int>(vs_.size());
+    vs_.insert(vs_.end(), vsOf[k].begin(), vsOf[k].end());
+    s.end = static_cast<int>(vs_.size());
+    s.msvBegin = static_cast<int>(msv_.size());
+    for (const auto& [j, e] : msvOf[k]) msv_.push_back(e);
+    s.msvEnd = static_cast<int>(msv_.size());
+    s.kBegin = static_cast<int>(kOfCoupling_.size());
+    for (const Entry& v : vsOf[k])
+      for (int jj = s.msvBegin; jj < s.msvEnd; ++jj) kOfCoupling_.push_back(kPosition(v.row, msv_[jj].col));
+  }
+
+  Klu& klu = *klu_;
+  if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
+  if (klu.symbolic) klu_free_symbolic(&klu.symbolic, &klu.common);
+  klu.symbolic = klu_analyze(n_, kp_.data(), ki_.data(), &klu.common);
+  if (!klu.symbolic) return false;
+  kx_.assign(ki_.size(), 0.0);
+  dInv_.assign(m, 1.0);
+  msvValue_.assign(msv_.size(), 0.0);
+  t_.assign(m, 0.0);
+  dv_.assign(n, 0.0);
+  nonZeros_ = J.nonZeros();
+  return true;
+}
+
+bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
+  if (J.nonZeros() != nonZeros_ && !analyse(J)) return false;
+  j_.assign(J.valuePtr(), J.valuePtr() + J.nonZeros());
+  // The reduction relies on the structure: checked on the values.
+  for (std::int64_t p : xOne_)
+    if (j_[p] != 1.0) return false;
+  for (std::int64_t p : mustBeZero_)
+    if (j_[p] != 0.0) return false;
+  hasJacobian_ = true;
+  return true;
+}
+
+bool ReducedNewtonSolver::factor(double gamma) {
+  if (!hasJacobian_ || !(gamma > 0.0)) return false;
+  gamma_ = gamma;
+  const double g2 = gamma * gamma;
+  std::fill(kx_.begin(), kx_.end(), 0.0);
+  for (int d : kOfDiagonal_) kx_[d] = 1.0;
+  for (size_t e = 0; e < vv_.size(); ++e) kx_[kOfVv_[e]] -= gamma * j_[vv_[e].a];
+  for (size_t e = 0; e < vx_.size(); ++e) kx_[kOfVx_[e]] -= g2 * j_[vx_[e].a];
+  for (size_t jj = 0; jj < msv_.size(); ++jj)
+    msvValue_[jj] =
+        (msv_[jj].sx >= 0 ? gamma * j_[msv_[jj].sx] : 0.0) + (msv_[jj].sv >= 0 ? j_[msv_[jj].sv] : 0.0);
+  for (size_t k = 0; k < states_.size(); ++k) {
+    const InternalState& s = states_[k];
+    dInv_[k] = 1.0 / (1.0 - (s.diagonal >= 0 ? gamma * j_[s.diagonal] : 0.0));
+    const int width = s.msvEnd - s.msvBegin;
+    for (int ii = s.begin; ii < s.end; ++ii) {
+      const double w = g2 * j_[vs_[ii].a] * dInv_[k];
+      const int* kRow = &kOfCoupling_[s.kBegin + (ii - s.begin) * width];
+      for (int jj = 0; jj < width; ++jj) kx_[kRow[jj]] -= w * msvValue_[s.msvBegin + jj];
+    }
+  }
+  return factorK();
+}
+
+bool ReducedNewtonSolver::factorK() {
+  Klu& klu = *klu_;
+  // Soundness tests of a factorisation: KLU's condition estimate (SUNDIALS' own test in its KLU solver)
+  // and its reciprocal pivot growth.
+  static const double minCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
+  constexpr double minGrowth = 0.1;  // sound factors of K show 0.6 - 1; a bad pivot order 0.008
+  const auto conditioned = [&] {
+    return klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1 && klu.common.rcond >= minCondition;
+  };
+  const auto lowGrowth = [&] {
+    return klu_rgrowth(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
+           klu.common.rgrowth >= minGrowth;
+  };
+  // Refactor with the old pivot order while gamma stays within a factor of 10 of the gamma that order
+  // was chosen for (K ~ I for tiny gamma, so its pivots say little about K at large gamma).
+  if (klu.numeric && gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_ &&
+      klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
+      conditioned())
+    return true;
+  if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
+  // From scratch: KLU's default pivoting first (it prefers the diagonal, which keeps the fill low), plain
+  // partial pivoting when that grows the pivots (the robust loop's K, whose held-node rows carry gains
+  // near 1e7 1/s^2, loses two digits otherwise).
+  // Once that happened, this system gets partial pivoting from then on: its later K are alike.
+  pivotGamma_ = gamma_;
+  for (;;) {
+    klu.common.tol = partialPivoting_ ? 1.0 : 0.001;
+    klu.numeric = klu_factor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, &klu.common);
+    if (klu.numeric == nullptr || klu.common.status != KLU_OK) return false;
+    if (partialPivoting_ || (lowGrowth() && conditioned())) return true;
+    klu_free_numeric(&klu.numeric, &klu.common);
+    partialPivoting_ = true;
+  }
 }
 
 void ReducedNewtonSolver::solve(double* r) const {
-  const Eigen::Index n = n_, m = static_cast<Eigen::Index>(dInv_.size());
-  Eigen::Map<Eigen::VectorXd> rx(r, n), rv(r + n, n), rs(r + 2 * n, m);
-  t_ = rs - Asx_ * rx;  // r_s - A_sx r_x
-  rhs_ = rv - Avx_ * rx - Avs_ * dInv_.cwiseProduct(t_);
-  dv_ = lu_.solve(rhs_);
-  rs = dInv_.cwiseProduct(t_ - Msv_ * dv_);
-  rx += gamma_ * dv_;
-  rv = dv_;
+  const int n = n_;
+  const double gamma = gamma_;
+  double* rx = r;
+  double* rv = r + n;
+  double* rs = r + 2 * n;
+  // t = r_s + gamma J_sx r_x;  rhs = r_v + gamma J_vx r_x + gamma J_vs D^-1 t
+  for (size_t k = 0; k < states_.size(); ++k) {
+    double sum = 0.0;
+    for (int jj = states_[k].msvBegin; jj < states_[k].msvEnd; ++jj)
+      if (msv_[jj].sx >= 0) sum += j_[msv_[jj].sx] * rx[msv_[jj].col];
+    t_[k] = rs[k] + gamma * sum;
+  }
+  std::copy(rv, rv + n, dv_.begin());
+  for (const Entry& e : vx_) dv_[e.row] += gamma * j_[e.a] * rx[e.col];
+  for (size_t k = 0; k < states_.size(); ++k) {
+    const double w = gamma * dInv_[k] * t_[k];
+    for (int ii = states_[k].begin; ii < states_[k].end; ++ii) dv_[vs_[ii].row] += j_[vs_[ii].a] * w;
+  }
+  klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);
+  // d_s = D^-1 (t + gamma (gamma J_sx + J_sv) d_v);  d_x = r_x + gamma d_v
+  for (size_t k = 0; k < states_.size(); ++k) {
+    double sum = 0.0;
+    for (int jj = states_[k].msvBegin; jj < states_[k].msvEnd; ++jj) sum += msvValue_[jj] * dv_[msv_[jj].col];
+    rs[k] = dInv_[k] * (t_[k] + gamma * sum);
+  }
+  for (int i = 0; i < n; ++i) {
+    rx[i] += gamma * dv_[i];
+    rv[i] = dv_[i];
+  }
 }
 
 }  // namespace rheo

@@ -2,15 +2,21 @@
 // A direct solver for CVODE's Newton systems A d = r, A = I - gamma J, that uses the structure of a
 // mechanical system with internal states instead of factoring the whole matrix:
 //   y = [x (n) | v (n) | s (m)],  x' = v exactly,  s_k' depends on s only through s_k itself,
-// so that A_xx = I, A_xv = -gamma I, A_xs = 0 and A_ss is diagonal. Then
-//   d_x = r_x + gamma d_v,   d_s = A_ss^-1 (r_s - A_sx r_x - (gamma A_sx + A_sv) d_v),
+// so that J_xv = I, the rest of J's x rows is zero and J_ss is diagonal. With D = I - gamma J_ss,
+//   d_x = r_x + gamma d_v,   d_s = D^-1 (t + gamma (gamma J_sx + J_sv) d_v),  t = r_s + gamma J_sx r_x,
 // and one sparse system of size n is left for d_v:
-//   K = A_vv + gamma A_vx - A_vs A_ss^-1 (gamma A_sx + A_sv).
+//   K = I - gamma J_vv - gamma^2 J_vx - gamma^2 J_vs D^-1 (gamma J_sx + J_sv).
 // For the object's mesh that is 2N unknowns instead of 4N + NE (about 3.5 times fewer) with the
-// mesh's own node adjacency as pattern, which cuts the factorisation cost by an order of magnitude.
+// mesh's own node adjacency as pattern.
+//
+// CVODE refactors with a new gamma far more often than it re-evaluates J (Set 1: 50 setups, 7
+// Jacobians), and J's pattern never changes. So the first Jacobian works out, once, where every entry
+// of J goes in K; later factorisations only run through that list and let KLU refactor K with the
+// pivot order it chose the first time. K is formed from J and gamma directly: CVODE never forms A.
 #include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 namespace rheo {
 
@@ -19,23 +25,63 @@ public:
   using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 
   /// n: number of positions (= velocities); the rest of the state are internal states.
-  explicit ReducedNewtonSolver(int n) : n_(n) {}
+  explicit ReducedNewtonSolver(int n);
+  ~ReducedNewtonSolver();
+  ReducedNewtonSolver(const ReducedNewtonSolver&) = delete;
+  ReducedNewtonSolver& operator=(const ReducedNewtonSolver&) = delete;
 
-  /// Forms and factors K from the Newton matrix A (CSC). False when A does not have the structure
-  /// above or K is singular.
-  bool setup(const Eigen::Map<const Sparse>& A);
-  /// Solves A d = r in place (r in, d out) for the A of the last setup.
+  /// Takes the Jacobian J (CSC, the same pattern on every call; copied). False when J does not have
+  /// the structure above.
+  bool setJacobian(const Eigen::Map<const Sparse>& J);
+  /// Forms and factors K for A = I - gamma J with the last Jacobian. False when K is singular.
+  bool factor(double gamma);
+  /// Solves A d = r in place (r in, d out) for the A of the last factor().
   void solve(double* r) const;
 
 private:
-  using Factor = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  // Where the entries of A go; positions are indices into A's value array.
+  struct Entry {
+    std::int64_t a;  // position in A
+    int row, col;    // within their blocks
+  };
+  struct InternalState {    // one s_k: its column of J_vs and its row of J_sx / J_sv
+    int begin, end;         // its J_vs entries in vs_
+    int msvBegin, msvEnd;   // its merged row of gamma J_sx + J_sv in msv_ (one per velocity column)
+    int kBegin;             // (end - begin) x (msvEnd - msvBegin) positions in K, row-major, in kOfCoupling_
+    std::int64_t diagonal;  // position of J_ss(k, k), or -1 when it is structurally zero
+  };
+  struct MsvEntry {
+    int col;
+    std::int64_t sx, sv;  // positions of J_sx(k, col), J_sv(k, col), or -1
+  };
+
+  bool analyse(const Eigen::Map<const Sparse>& J);
+  bool factorK();
+
   int n_;
+  std::int64_t nonZeros_ = -1;            // J's, at analysis
+  std::vector<std::int64_t> xOne_;        // positions of J_xv(i, i) = 1
+  std::vector<std::int64_t> mustBeZero_;  // any other x-row or off-diagonal s-s entry
+  std::vector<Entry> vv_, vx_, vs_;       // row/col within blocks: vv (i, j), vx (i, j), vs (i, k)
+  std::vector<MsvEntry> msv_;
+  std::vector<InternalState> states_;
+  std::vector<int> kOfVv_, kOfVx_, kOfCoupling_, kOfDiagonal_;  // positions in K's values
+
+  // K in CSC (int indices for KLU) and its factorisation.
+  std::vector<int> kp_, ki_;
+  std::vector<double> kx_;
+  struct Klu;  // KLU's objects (klu.h stays out of this header)
+  std::unique_ptr<Klu> klu_;
+
+  // Values of the last Jacobian and factorisation.
+  std::vector<double> j_;  // J's values
+  bool hasJacobian_ = false;
   double gamma_ = 0.0;
-  Sparse Avx_, Avs_, Asx_, Msv_;  // Msv_ = gamma A_sx + A_sv
-  Eigen::VectorXd dInv_;          // 1 / A_ss,kk
-  Eigen::SparseLU<Factor, Eigen::COLAMDOrdering<int>> lu_;
-  Eigen::Index analyzedNonZeros_ = -1;
-  mutable Eigen::VectorXd t_, rhs_, dv_;
+  double pivotGamma_ = 0.0;       // the gamma of the last factorisation from scratch
+  bool partialPivoting_ = false;  // KLU's diagonal preference grew the pivots once: not used again
+  std::vector<double> dInv_;      // 1 / (1 - gamma J_ss,kk)
+  std::vector<double> msvValue_;  // gamma J_sx + J_sv, merged per row
+  mutable std::vector<double> t_, dv_;
 };
 
 }  // namespace rheo

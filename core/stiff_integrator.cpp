@@ -1,6 +1,7 @@
 #include "core/stiff_integrator.h"
 
 #include "core/reduced_newton_solver.h"
+#include "core/vector_kernels.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
@@ -28,18 +29,31 @@ struct StiffIntegrator::Impl {
   Sparse J;
   std::string lastMessage;
   std::unique_ptr<ReducedNewtonSolver> reduced;  // when the system has the mechanical structure
+  double gamma = 0.0;                            // of the Newton matrix I - gamma J, for `reduced`
   Vector derivativeScratch;  // localPolynomial(): one derivative of the whole state at a time
 
   // A direct linear solver for CVODE that factors the reduced system (core/reduced_newton_solver.h)
   // of the Newton matrix CVODE forms from our Jacobian.
   static SUNLinearSolver_Type reducedType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
   static SUNLinearSolver_ID reducedId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-  static int reducedSetup(SUNLinearSolver S, SUNMatrix A) {
+  static int reducedSetup(SUNLinearSolver S, SUNMatrix) {
     auto* self = static_cast<Impl*>(S->content);
-    const auto n = SUNSparseMatrix_Columns(A);
-    const Eigen::Map<const Sparse> map(n, n, SUNSparseMatrix_NNZ(A), SUNSparseMatrix_IndexPointers(A),
-                                       SUNSparseMatrix_IndexValues(A), SUNSparseMatrix_Data(A));
-    return self->reduced->setup(map) ? 0 : 1;  // not factorable: CVODE retries with a smaller step
+    return self->reduced->factor(self->gamma) ? 0 : 1;  // not factorable: CVODE retries with a smaller step
+  }
+  // CVODE's linear-system hook: J is evaluated only when CVODE says the old one will not do (jok false).
+  static int linearSystem(realtype t, N_Vector y, N_Vector, SUNMatrix, booleantype jok, booleantype* jcur,
+                          realtype gamma, void* user, N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    self->gamma = gamma;
+    *jcur = jok ? SUNFALSE : SUNTRUE;
+    if (jok) return 0;
+    if (const int flag = self->jacobian(t, N_VGetArrayPointer(y), self->J); flag != 0) return flag;
+    self->J.makeCompressed();
+    const Eigen::Map<const Sparse> map(self->J.rows(), self->J.cols(), self->J.nonZeros(),
+                                       self->J.outerIndexPtr(), self->J.innerIndexPtr(), self->J.valuePtr());
+    if (self->reduced->setJacobian(map)) return 0;
+    self->lastMessage = "the Jacobian lost the mechanical structure the reduced Newton solve needs";
+    return -1;
   }
   static int reducedSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     auto* self = static_cast<Impl*>(S->content);
@@ -107,6 +121,7 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   // Fused vector kernels (one pass for a linear combination instead of one per term): CVODE clones
   // its work vectors from y, so enabling them here covers the whole integrator.
   N_VEnableFusedOps_Serial(im.y, SUNTRUE);
+  useFastVectorKernels(im.y);
   std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(im.y));
   std::copy(options.absTol.data(), options.absTol.data() + n, N_VGetArrayPointer(im.absTol));
 
@@ -133,7 +148,10 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       CVodeSVtolerances(im.mem, options.relTol, im.absTol) != CV_SUCCESS ||
       CVodeSetUserData(im.mem, &im) != CV_SUCCESS ||
       CVodeSetLinearSolver(im.mem, im.LS, im.A) != CV_SUCCESS ||
-      CVodeSetJacFn(im.mem, &Impl::jac) != CV_SUCCESS ||
+      // The reduced solver forms its own system from J and gamma (no A = I - gamma J over the whole
+      // state, which CVODE would copy and scale at every setup); KLU on the whole system takes A.
+      (im.reduced ? CVodeSetLinSysFn(im.mem, &Impl::linearSystem) : CVodeSetJacFn(im.mem, &Impl::jac)) !=
+          CV_SUCCESS ||
       CVodeSetMaxStep(im.mem, options.maxStep) != CV_SUCCESS ||
       CVodeSetMaxNumSteps(im.mem, options.maxSteps) != CV_SUCCESS ||
       CVodeSetMaxOrd(im.mem, options.maxOrder) != CV_SUCCESS ||
@@ -183,6 +201,7 @@ bool StiffIntegrator::interpolate(double t, Vector& y) const {
   if (steps() == 0) return false;
   y.resize(y_.size());
   N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), y.data(), impl_->ctx);
+  useFastVectorKernels(out);  // CVodeGetDky's linear combination runs on the output vector's table
   const int flag = CVodeGetDky(impl_->mem, t, 0, out);
   N_VDestroy(out);
   return flag == CV_SUCCESS;
@@ -201,6 +220,7 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   Vector& dky = impl_->derivativeScratch;
   dky.resize(y_.size());
   N_Vector out = N_VMake_Serial(static_cast<sunindextype>(y_.size()), dky.data(), impl_->ctx);
+  useFastVectorKernels(out);
   double factorial = 1.0;
   bool ok = true;
   for (int k = 0; k <= order && ok; ++k) {

@@ -143,8 +143,8 @@ private slots:
     QVERIFY(Eigen::MatrixXd(fresh).cwiseAbs().maxCoeff() > 0.0);
   }
 
-  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J, as
-  // accurately as a sparse LU of the whole matrix, setup after setup.
+  // The reduced solve (2N unknowns) must solve the whole Newton system A d = r, A = I - gamma J, after
+  // factorisations from scratch and refactorisations with an earlier pivot order alike.
   void reducedNewtonSolveSolvesTheWholeSystem_data() { jacobianAgainstFiniteDifferences_data(); }
   void reducedNewtonSolveSolvesTheWholeSystem() {
     QFETCH(bool, mismatch);
@@ -156,18 +156,24 @@ private slots:
     ReducedNewtonSolver solver(2 * dyn.nodeCount());
     std::mt19937 rng(5);
     std::normal_distribution<double> g;
-    // One solver through several gammas and a second Jacobian at new values, as CVODE uses it.
+    // 1e-6 and 3e-3 factor from scratch (gamma moved by more than 10x); 5e-3 refactors with the pivot
+    // order of 3e-3; the last two use a second Jacobian at new values, refactored, then from scratch.
     SparseMatrix J2;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 4).data(), J2), 0);
     const std::pair<double, const SparseMatrix*> setups[] = {
         {1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}};
+    const SparseMatrix* last = nullptr;
     for (const auto& [gamma, jacobian] : setups) {
+      if (jacobian != last)
+        QVERIFY(solver.setJacobian(Eigen::Map<const SparseMatrix>(
+            jacobian->rows(), jacobian->cols(), jacobian->nonZeros(), jacobian->outerIndexPtr(),
+            jacobian->innerIndexPtr(), jacobian->valuePtr())));
+      last = jacobian;
+      QVERIFY(solver.factor(gamma));
       SparseMatrix I(dyn.size(), dyn.size());
       I.setIdentity();
       SparseMatrix A = I - gamma * *jacobian;
       A.makeCompressed();
-      QVERIFY(solver.setup(Eigen::Map<const SparseMatrix>(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(),
-                                                          A.innerIndexPtr(), A.valuePtr())));
       Eigen::VectorXd r(dyn.size());
       for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
       Eigen::VectorXd d = r;
@@ -190,14 +196,23 @@ private slots:
     const CoupledDynamics dyn(makeModel(6, false, false));
     SparseMatrix J;
     QCOMPARE(dyn.jacobian(dyn.restState().data(), J), 0);
-    SparseMatrix I(dyn.size(), dyn.size());
-    I.setIdentity();
-    SparseMatrix A = I - 1e-3 * J;
-    A.coeffRef(0, 2 * dyn.nodeCount() + 5) = 0.5;  // x' depending on a velocity other than its own
-    A.makeCompressed();
-    ReducedNewtonSolver solver(2 * dyn.nodeCount());
-    QVERIFY(!solver.setup(Eigen::Map<const SparseMatrix>(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(),
-                                                         A.innerIndexPtr(), A.valuePtr())));
+    const auto refused = [&dyn](SparseMatrix A) {
+      A.makeCompressed();
+      ReducedNewtonSolver solver(2 * dyn.nodeCount());
+      return !solver.setJacobian(Eigen::Map<const SparseMatrix>(
+          A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr()));
+    };
+    QVERIFY(!refused(J));
+    const int n = 2 * dyn.nodeCount(), s = 4 * dyn.nodeCount();
+    SparseMatrix otherVelocity = J;
+    otherVelocity.coeffRef(0, n + 5) = 0.5;  // x' depending on a velocity other than its own
+    QVERIFY(refused(otherVelocity));
+    SparseMatrix scaledVelocity = J;
+    scaledVelocity.coeffRef(3, n + 3) = 2.0;  // x' = 2 v
+    QVERIFY(refused(scaledVelocity));
+    SparseMatrix coupledStates = J;
+    coupledStates.coeffRef(s + 1, s + 2) = 0.5;  // s_1' depending on s_2
+    QVERIFY(refused(coupledStates));
   }
 
   // Samples come from the last step's polynomial for some components: it must be CVODE's own
