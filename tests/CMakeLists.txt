@@ -23,6 +23,7 @@ file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/tst_*.cp
 foreach(t ${core_tests})
   rheoshape_add_test(${t} "rheoshape_core")
 endforeach()
+target_link_libraries(tst_vector_kernels PRIVATE SUNDIALS::nvecserial_shared)  # compares with the original
 if(RHEOSHAPE_GUI)
   file(GLOB ui_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/tst_*.cpp)
   foreach(t ${ui_tests})
