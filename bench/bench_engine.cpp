@@ -48,27 +48,41 @@ BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json")
 BENCHMARK_CAPTURE(wholeRun, set1_square_n36_60s, "paper-set1-square-n36.json")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_square_robust_200s, "paper-task2-square-robust.json")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json")
     ->Unit(benchmark::kMillisecond);
 
-// Wall time per simulated second over the first 2 s (the transient: the hardest part of a run).
-void perSimulatedSecond(benchmark::State& state) {
+// Wall time per simulated second on finer meshes of the paper's disc (Set 1 ellipse, 36 points):
+//  - over the first 2 s, the transient, the hardest part of a run (steps of 1e-4 ... 1e-2 s);
+//  - over the whole 60 s run, as a user running the scenario sees it.
+void perSimulatedSecond(benchmark::State& state, double tEnd) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
   s.mesh = discMesh(static_cast<int>(state.range(0)));
-  s.integrator.tEnd = 2.0;
-  s.integrator.framePeriod = 0.5;
+  s.integrator.tEnd = tEnd;
+  s.integrator.framePeriod = tEnd / 4.0;
   int nodes = 0;
+  long steps = 0;
   for (auto _ : state) {
     rheo::Simulation sim(s);
     nodes = sim.mesh().nodeCount();
     sim.run();
+    steps = sim.steps();
     benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
   }
   state.counters["nodes"] = nodes;
-  state.counters["wall_per_sim_s"] = benchmark::Counter(
-      s.integrator.tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["wall_per_sim_s"] =
+      benchmark::Counter(tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(perSimulatedSecond)
+BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s, 2.0)
+    ->Arg(145)
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Arg(20000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s, 60.0)
     ->Arg(145)
     ->Arg(1000)
     ->Arg(5000)
