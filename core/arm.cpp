@@ -118,25 +118,104 @@ TwoLinkArm::Vec2 TwoLinkArm::forwardDynamics(const Vec2& q, const Vec2& qd, cons
   return massMatrix(q).llt().solve(rhs);
 }
 
-std::optional<TwoLinkArm::Vec2> TwoLinkArm::inverseKinematics(const Vec2& p) const {
-  const double l1 = params_.l1;
-  const double l2 = params_.l2;
-  const Vec2 r = p - base_;
+namespace {
+
+// The elbow triangle for a tip at r from the base: cos q2 and sin q2 on the given elbow branch.
+struct ElbowTriangle {
+  double d2 = 0.0;  // m^2, |r|^2
+  double cosQ2 = 1.0, sinQ2 = 0.0;
+};
+
+std::optional<ElbowTriangle> elbowTriangle(const ArmParameters& params, int elbowSign,
+                                           const Eigen::Vector2d& r) {
+  const double l1 = params.l1;
+  const double l2 = params.l2;
   const double d = r.norm();
   const double outer = l1 + l2;
   const double inner = std::abs(l1 - l2);
   if (!std::isfinite(d) || d > outer * (1.0 + kReachMargin) || d < inner * (1.0 - kReachMargin)) {
     return std::nullopt;
   }
-  const double d2 = d * d;
+  ElbowTriangle t;
+  t.d2 = d * d;
   // Law of cosines. sin q2 from the factored form ((l1+l2)^2 - d^2)(d^2 - (l1-l2)^2) rather than
   // sqrt(1 - cos^2), which loses half the digits next to the fully stretched and folded poses.
-  const double cosQ2 = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-  const double sinQ2Squared4 = std::max(0.0, (outer * outer - d2)) * std::max(0.0, (d2 - inner * inner));
-  const double sinQ2 = elbowSign_ * std::sqrt(sinQ2Squared4) / (2.0 * l1 * l2);
-  const double q2 = std::atan2(sinQ2, cosQ2);
-  const double q1 = std::atan2(r(1), r(0)) - std::atan2(l2 * sinQ2, l1 + l2 * cosQ2);
+  t.cosQ2 = (t.d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  const double sinQ2Squared4 = std::max(0.0, (outer * outer - t.d2)) * std::max(0.0, (t.d2 - inner * inner));
+  t.sinQ2 = elbowSign * std::sqrt(sinQ2Squared4) / (2.0 * l1 * l2);
+  return t;
+}
+
+}  // namespace
+
+std::optional<TwoLinkArm::Vec2> TwoLinkArm::inverseKinematics(const Vec2& p) const {
+  const Vec2 r = p - base_;
+  const auto t = elbowTriangle(params_, elbowSign_, r);
+  if (!t) return std::nullopt;
+  const double l1 = params_.l1;
+  const double l2 = params_.l2;
+  const double q2 = std::atan2(t->sinQ2, t->cosQ2);
+  const double q1 = std::atan2(r(1), r(0)) - std::atan2(l2 * t->sinQ2, l1 + l2 * t->cosQ2);
   return Vec2(q1, q2);
+}
+
+namespace {
+
+// J, M and h from the sines and cosines already in t.
+void completeTerms(const ArmParameters& p, ArmTerms& t) {
+  t.J << -p.l1 * t.s1 - p.l2 * t.s12, -p.l2 * t.s12, p.l1 * t.c1 + p.l2 * t.c12, p.l2 * t.c12;
+  const double m11 =
+      p.m1 * p.lc1 * p.lc1 + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2 + 2.0 * p.l1 * p.lc2 * t.c2) + p.I1 + p.I2;
+  const double m12 = p.m2 * (p.lc2 * p.lc2 + p.l1 * p.lc2 * t.c2) + p.I2;
+  const double m22 = p.m2 * p.lc2 * p.lc2 + p.I2;
+  t.M << m11, m12, m12, m22;
+  t.h = -p.m2 * p.l1 * p.lc2 * t.s2;
+}
+
+}  // namespace
+
+ArmTerms TwoLinkArm::terms(const Vec2& q) const {
+  ArmTerms t;
+  t.c1 = std::cos(q(0));
+  t.s1 = std::sin(q(0));
+  t.c12 = std::cos(q(0) + q(1));
+  t.s12 = std::sin(q(0) + q(1));
+  t.c2 = std::cos(q(1));
+  t.s2 = std::sin(q(1));
+  completeTerms(params_, t);
+  return t;
+}
+
+std::optional<ArmTerms> TwoLinkArm::termsAt(const Vec2& p) const {
+  const Vec2 r = p - base_;
+  const auto e = elbowTriangle(params_, elbowSign_, r);
+  if (!e) return std::nullopt;
+  const double l1 = params_.l1;
+  const double l2 = params_.l2;
+  ArmTerms t;
+  t.c2 = e->cosQ2;
+  t.s2 = e->sinQ2;
+  // q1 = angle(r) - angle(k) with k = (l1 + l2 c2, l2 s2), |k| = |r|: the cosine and sine of a
+  // difference of angles. Then link 2 is what remains of r after link 1.
+  const double kx = l1 + l2 * t.c2, ky = l2 * t.s2;
+  t.c1 = (r.x() * kx + r.y() * ky) / e->d2;
+  t.s1 = (r.y() * kx - r.x() * ky) / e->d2;
+  t.c12 = (r.x() - l1 * t.c1) / l2;
+  t.s12 = (r.y() - l1 * t.s1) / l2;
+  completeTerms(params_, t);
+  return t;
+}
+
+TwoLinkArm::Vec2 TwoLinkArm::jacobianDotTimes(const ArmTerms& t, const Vec2& qd) const {
+  // Jdot qd: the centripetal accelerations of the two links, -l1 w1^2 (c1, s1) - l2 w12^2 (c12, s12).
+  const double w1 = qd(0), w12 = qd(0) + qd(1);
+  const double a1 = params_.l1 * w1 * w1, a2 = params_.l2 * w12 * w12;
+  return Vec2(-a1 * t.c1 - a2 * t.c12, -a1 * t.s1 - a2 * t.s12);
+}
+
+TwoLinkArm::Vec2 TwoLinkArm::coriolisTimes(const ArmTerms& t, const Vec2& qd) {
+  // C qd with C = [[h qd2, h (qd1 + qd2)], [-h qd1, 0]].
+  return Vec2(t.h * qd(1) * qd(0) + t.h * (qd(0) + qd(1)) * qd(1), -t.h * qd(0) * qd(0));
 }
 
 double TwoLinkArm::manipulability(const Vec2& q) const { return std::abs(std::sin(q(1))); }

@@ -20,6 +20,17 @@ struct ArmParameters {
   double I2 = 1.5e-4;  // kg m^2, link-2 inertia about its centre of mass
 };
 
+/// What the dynamics of the arm need at one pose, formed once (one sine and cosine per angle, or none
+/// from the tip position) and shared by J, Jdot qd, M and C qd.
+struct ArmTerms {
+  double c1 = 1.0, s1 = 0.0;    // cos q1, sin q1
+  double c12 = 1.0, s12 = 0.0;  // cos(q1 + q2), sin(q1 + q2)
+  double c2 = 1.0, s2 = 0.0;    // cos q2, sin q2
+  Eigen::Matrix2d J;            // dp/dq, m/rad
+  Eigen::Matrix2d M;            // kg m^2
+  double h = 0.0;               // kg m^2, -m2 l1 lc2 sin q2, the one entry of C
+};
+
 class TwoLinkArm {
 public:
   using Vec2 = Eigen::Vector2d;
@@ -39,6 +50,14 @@ public:
   Mat2 massMatrix(const Vec2& q) const;                       // kg m^2, symmetric positive definite
   Mat2 coriolis(const Vec2& q, const Vec2& qd) const;         // C(q, qd), kg m^2/s, with Mdot - 2C skew
   double kineticEnergy(const Vec2& q, const Vec2& qd) const;  // J
+  /// The terms at q.
+  ArmTerms terms(const Vec2& q) const;
+  /// The terms at the pose inverseKinematics(p) finds, from p without trigonometry (equal to
+  /// terms(*inverseKinematics(p)) up to rounding). Empty when p is out of reach.
+  std::optional<ArmTerms> termsAt(const Vec2& p) const;
+  /// Jdot qd (m/s^2) and C qd (N m) from the terms.
+  Vec2 jacobianDotTimes(const ArmTerms& t, const Vec2& qd) const;
+  static Vec2 coriolisTimes(const ArmTerms& t, const Vec2& qd);
   /// Joint accelerations of the free arm under torque tau and tip force F (applied BY the tip).
   Vec2 forwardDynamics(const Vec2& q, const Vec2& qd, const Vec2& tau, const Vec2& tipForce) const;
 

@@ -1,6 +1,5 @@
 #include "core/controller.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
 
@@ -31,27 +30,43 @@ RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double l
 Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
                                const Eigen::Vector2d& aRef, double modelNodeMass,
                                const Eigen::Vector2d& modelInternalForce) {
-  const Eigen::Matrix2d J = arm.jacobian(q);
-  const Eigen::Vector2d qddRef = J.partialPivLu().solve(aRef - arm.jacobianDot(q, qd) * qd);
-  const Eigen::Vector2d nodeForce = modelNodeMass * aRef - modelInternalForce;  // what the held node needs
-  return arm.massMatrix(q) * qddRef + arm.coriolis(q, qd) * qd + J.transpose() * nodeForce;
+  return computedTorque(arm, arm.terms(q), qd, aRef, modelNodeMass, modelInternalForce);
 }
 
 Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2d& q,
                                      const Eigen::Vector2d& qd, const Eigen::Vector2d& tau, double nodeMass,
                                      const Eigen::Vector2d& internalForce) {
-  // (M + m J^T J) qdd + C qd + m J^T Jdot qd = tau + J^T F_int, then pdd = J qdd + Jdot qd.
-  const Eigen::Matrix2d J = arm.jacobian(q);
-  const Eigen::Vector2d jdotQd = arm.jacobianDot(q, qd) * qd;
-  const Eigen::Matrix2d M = arm.massMatrix(q) + nodeMass * J.transpose() * J;
-  const Eigen::Vector2d rhs =
-      tau - arm.coriolis(q, qd) * qd - nodeMass * J.transpose() * jdotQd + J.transpose() * internalForce;
-  return J * M.llt().solve(rhs) + jdotQd;
+  return heldNodeAcceleration(arm, arm.terms(q), qd, tau, nodeMass, internalForce);
 }
 
 Eigen::Matrix2d cartesianInertia(const TwoLinkArm& arm, const Eigen::Vector2d& q) {
-  const Eigen::Matrix2d Jinv = arm.jacobian(q).inverse();
-  return Jinv.transpose() * arm.massMatrix(q) * Jinv;
+  return cartesianInertia(arm.terms(q));
+}
+
+Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const ArmTerms& t, const Eigen::Vector2d& qd,
+                               const Eigen::Vector2d& aRef, double modelNodeMass,
+                               const Eigen::Vector2d& modelInternalForce) {
+  // 2x2 inverse by cofactors (Eigen's fixed-size closed form); J is regular away from the singular
+  // poses, which the dynamics reject before they get here.
+  const Eigen::Vector2d qddRef = t.J.inverse() * (aRef - arm.jacobianDotTimes(t, qd));
+  const Eigen::Vector2d nodeForce = modelNodeMass * aRef - modelInternalForce;  // what the held node needs
+  return t.M * qddRef + TwoLinkArm::coriolisTimes(t, qd) + t.J.transpose() * nodeForce;
+}
+
+Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const ArmTerms& t, const Eigen::Vector2d& qd,
+                                     const Eigen::Vector2d& tau, double nodeMass,
+                                     const Eigen::Vector2d& internalForce) {
+  // (M + m J^T J) qdd + C qd + m J^T Jdot qd = tau + J^T F_int, then pdd = J qdd + Jdot qd.
+  const Eigen::Vector2d jdotQd = arm.jacobianDotTimes(t, qd);
+  const Eigen::Matrix2d A = t.M + nodeMass * t.J.transpose() * t.J;  // symmetric positive definite
+  const Eigen::Vector2d rhs = tau - TwoLinkArm::coriolisTimes(t, qd) - nodeMass * t.J.transpose() * jdotQd +
+                              t.J.transpose() * internalForce;
+  return t.J * (A.inverse() * rhs) + jdotQd;
+}
+
+Eigen::Matrix2d cartesianInertia(const ArmTerms& t) {
+  const Eigen::Matrix2d Jinv = t.J.inverse();
+  return Jinv.transpose() * t.M * Jinv;
 }
 
 }  // namespace rheo

@@ -44,4 +44,14 @@ Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const Eigen::Vector2
 /// The arm's Cartesian inertia J^-T M J^-1 at q, kg.
 Eigen::Matrix2d cartesianInertia(const TwoLinkArm& arm, const Eigen::Vector2d& q);
 
+/// The same three from the arm's terms at the pose (TwoLinkArm::terms, termsAt), which one evaluation
+/// of the dynamics forms once. The 2x2 systems are solved in closed form.
+Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const ArmTerms& terms, const Eigen::Vector2d& qd,
+                               const Eigen::Vector2d& aRef, double modelNodeMass,
+                               const Eigen::Vector2d& modelInternalForce);
+Eigen::Vector2d heldNodeAcceleration(const TwoLinkArm& arm, const ArmTerms& terms, const Eigen::Vector2d& qd,
+                                     const Eigen::Vector2d& tau, double nodeMass,
+                                     const Eigen::Vector2d& internalForce);
+Eigen::Matrix2d cartesianInertia(const ArmTerms& terms);
+
 }  // namespace rheo

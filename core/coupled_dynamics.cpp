@@ -156,16 +156,50 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
   return 0;
 }
 
-Vec2 CoupledDynamics::heldInternalForce(const double* y, int c) const {
+template <class State>
+Vec2 CoupledDynamics::heldInternalForceOf(const State& state, int c) const {
   const HeldNode& h = m_.held[c];
+  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();  // elementTension()'s terms
   Vec2 force = Vec2::Zero();
   for (int el : h.elements) {
-    const auto& pair = m_.mesh.elements[el];
+    const auto [i, j] = m_.mesh.elements[el];
     const auto k =
-        elementKinematics(at(y, pair[0]), at(y, pair[1]), at(y + 2 * N_, pair[0]), at(y + 2 * N_, pair[1]));
-    force += sideOf(pair, h.node) * elementTension(m_.plant, k.rate, y[4 * N_ + el]) * k.e;
+        elementKinematics(state.position(i), state.position(j), state.velocity(i), state.velocity(j));
+    const double T = viscous * k.rate + elastic * state.stretch(el);
+    force += (i == h.node ? 1.0 : -1.0) * T * k.e;
   }
   return force;
+}
+
+namespace {
+
+// The state as one array in the layout of coupled_dynamics.h.
+struct StateArray {
+  const double* y;
+  int N;
+  Vec2 position(int n) const { return at(y, n); }
+  Vec2 velocity(int n) const { return at(y + 2 * N, n); }
+  double stretch(int e) const { return y[4 * N + e]; }
+};
+
+// Some of its components in another order: component i at values[row[i]], y next to x.
+struct StateRows {
+  const double* values;
+  const int* row;
+  int N;
+  Vec2 position(int n) const { return Eigen::Map<const Vec2>(values + row[2 * n]); }
+  Vec2 velocity(int n) const { return Eigen::Map<const Vec2>(values + row[2 * N + 2 * n]); }
+  double stretch(int e) const { return values[row[4 * N + e]]; }
+};
+
+}  // namespace
+
+Vec2 CoupledDynamics::heldInternalForce(const double* y, int c) const {
+  return heldInternalForceOf(StateArray{y, N_}, c);
+}
+
+Vec2 CoupledDynamics::heldInternalForce(const double* values, const int* row, int c) const {
+  return heldInternalForceOf(StateRows{values, row, N_}, c);
 }
 
 std::vector<int> CoupledDynamics::heldInternalForceInputs() const {
@@ -201,10 +235,12 @@ bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, co
   const double* sh = y + 4 * N_ + NE_;
   const HeldNode& h = m_.held[c];
   const TwoLinkArm& arm = m_.arms[c];
-  const auto q = arm.inverseKinematics(p);
-  const Mat2 J = q ? arm.jacobian(*q) : Mat2::Zero();
-  if (!q || std::abs(J.determinant()) < 1e-12) return false;
-  const Vec2 qd = J.partialPivLu().solve(pd);
+  // The arm's terms straight from the tip position (no angles needed): J, M and C once for both the
+  // controller and the plant.
+  const auto terms = arm.termsAt(p);
+  if (!terms || std::abs(terms->J.determinant()) < 1e-12) return false;
+  const Mat2& J = terms->J;
+  const Vec2 qd = J.inverse() * pd;
 
   // The model's internal force on the held node, and the plant-minus-model mismatch formed element
   // by element: with an exact model the mismatch is exactly zero, not a difference of two sums.
@@ -228,18 +264,19 @@ bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, co
   Vec2 aRef = -m_.kp * err - m_.kd * pd;  // pdd_d = pd_d = 0: the targets are fixed
   Vec2 dv = Vec2::Zero();
   if (m_.robust.enabled) {
-    const Mat2 lambdaCart = cartesianInertia(arm, *q);
+    const Mat2 lambdaCart = cartesianInertia(*terms);
     const double rho = rhoBound(y, c, lambdaCart, p, pd);
     dv = robustCorrection(p12_ * err + p22_ * pd, rho, m_.robust.lambda).dv;
     aRef += dv;
   }
   // tau = tau0 - J^T F_hat; the plant adds J^T F = J^T (F_hat + mismatch).
-  const Vec2 tau0 = computedTorque(arm, *q, qd, aRef, m_.model.nodeMass, Vec2::Zero());
-  *pdd = heldNodeAcceleration(arm, *q, qd, tau0, m_.plant.nodeMass, mismatch);
+  const Vec2 tau0 = computedTorque(arm, *terms, qd, aRef, m_.model.nodeMass, Vec2::Zero());
+  *pdd = heldNodeAcceleration(arm, *terms, qd, tau0, m_.plant.nodeMass, mismatch);
   if (reading) {
     reading->position = p;
     reading->force = m_.plant.nodeMass * *pdd - (modelForce + mismatch);
-    reading->q = *q;
+    const auto q = arm.inverseKinematics(p);  // reachable: termsAt() said so
+    reading->q = q ? *q : Vec2::Zero();
     reading->qd = qd;
     reading->torque = tau0 - J.transpose() * modelForce;
     reading->robust = dv;
@@ -317,8 +354,8 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     const TwoLinkArm& arm = m_.arms[c];
     const Vec2 p = at(x, h.node);
     const Vec2 pd = at(v, h.node);
-    const auto q = arm.inverseKinematics(p);
-    if (!q) {
+    const auto terms = arm.termsAt(p);
+    if (!terms) {
       lastFailedContact_ = static_cast<int>(c);
       return 1;
     }
@@ -341,7 +378,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
     block(row, 2 * h.node, dP);
     block(row, vo + 2 * h.node, dV);
 
-    const Mat2 lambdaCart = cartesianInertia(arm, *q);
+    const Mat2 lambdaCart = cartesianInertia(*terms);
     const Mat2 Ginv = (lambdaCart + m_.plant.nodeMass * Mat2::Identity()).inverse();
     const Mat2 gain = Ginv * (lambdaCart + m_.model.nodeMass * Mat2::Identity());
     // Robust loop: d pdd / d rho and the parts of d rho / d y that come from the neighbours.

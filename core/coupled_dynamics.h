@@ -79,6 +79,10 @@ public:
   bool contactReadings(const double* y, std::vector<ContactReading>& readings) const;
   /// The plant's internal force on the held node of contact c, N.
   Eigen::Vector2d heldInternalForce(const double* y, int c) const;
+  /// The same from values kept in the caller's own order: component i of the state is values[row[i]],
+  /// with x and y of a node's position (velocity) next to each other, so that only the rows of the x
+  /// components (and of the stretches) are read. row need only be valid for heldInternalForceInputs().
+  Eigen::Vector2d heldInternalForce(const double* values, const int* row, int c) const;
   /// The indices of y that heldInternalForce() reads for any contact (ascending, no repeats): the
   /// positions and velocities of both ends of each element at a held node, and its internal state.
   std::vector<int> heldInternalForceInputs() const;
@@ -95,6 +99,10 @@ public:
 
 private:
   int heldIndexOfNode(int node) const { return heldOfNode_[node]; }
+  /// heldInternalForce() reading the state through state.position(node), state.velocity(node) and
+  /// state.stretch(element).
+  template <class State>
+  Eigen::Vector2d heldInternalForceOf(const State& state, int c) const;
   /// rho of eq. 36 for contact c with the held node at p, pd.
   double rhoBound(const double* y, int c, const Eigen::Matrix2d& lambdaCart, const Eigen::Vector2d& p,
                   const Eigen::Vector2d& pd) const;

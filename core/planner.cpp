@@ -38,8 +38,10 @@ struct ContactTerm {
   const ClosedCurve* curve;  // the desired curve
   Vec2 w;                    // diagonal of W
 
-  double energy(double s) const {
-    const Vec2 e = p - curve->point(s);
+  double energy(double s) const { return energyAt(curve->point(s)); }
+  /// The energy with the curve point c(s) given, m^2.
+  double energyAt(const Vec2& c) const {
+    const Vec2 e = p - c;
     return w.x() * e.x() * e.x() + w.y() * e.y() * e.y();
   }
   /// dPi_i/dsigma = -2 (p - c)^T W t for the curve direction t (c' from above unless told otherwise).
@@ -96,11 +98,13 @@ struct Bracket {
 constexpr double kTieTolerance = 1e-9;
 
 /// The best sample of the coarse scan; ties go to the smallest sigma, as planner.h promises.
-double bestSeed(const ContactTerm& term, int samples) {
+/// samplePoints: the curve at sigma = k / samples, the same for every contact.
+double bestSeed(const ContactTerm& term, const std::vector<Vec2>& samplePoints) {
+  const int samples = static_cast<int>(samplePoints.size());
   std::vector<double> energy(static_cast<std::size_t>(samples));
   double least = std::numeric_limits<double>::infinity();
   for (int k = 0; k < samples; ++k) {
-    energy[static_cast<std::size_t>(k)] = term.energy(static_cast<double>(k) / samples);
+    energy[static_cast<std::size_t>(k)] = term.energyAt(samplePoints[static_cast<std::size_t>(k)]);
     least = std::min(least, energy[static_cast<std::size_t>(k)]);
   }
   const double tie = least + kTieTolerance * least;
@@ -197,11 +201,14 @@ PlanResult planTargets(const std::vector<Vec2>& contacts, const ClosedCurve& des
   terms.reserve(n);
   for (const Vec2& p : contacts) terms.push_back(ContactTerm{p, &desired, options.weight});
 
+  std::vector<Vec2> samplePoints(static_cast<std::size_t>(options.seedSamples));
+  for (int k = 0; k < options.seedSamples; ++k)
+    samplePoints[static_cast<std::size_t>(k)] = desired.point(static_cast<double>(k) / options.seedSamples);
   std::vector<Bracket> brackets(n);
   std::vector<double> x(n);
   std::vector<std::size_t> free;
   for (std::size_t i = 0; i < n; ++i) {
-    brackets[i] = bracketFor(terms[i], bestSeed(terms[i], options.seedSamples), spacing, options.tolerance);
+    brackets[i] = bracketFor(terms[i], bestSeed(terms[i], samplePoints), spacing, options.tolerance);
     x[i] = brackets[i].start;
     if (!brackets[i].fixed) free.push_back(i);
   }

@@ -647,6 +647,9 @@ std::vector<double> ClosedCurve::arcLengthParameters(int n) const {
         (residual > 0.0 ? hi : lo) = x;
         const double v = f(x);
         double next = v > 0.0 ? x - residual / v : 0.5 * (lo + hi);
+        // A Newton step below rounding: x is the root as closely as a double can tell (and x itself is
+        // now an end of the bracket, so the test below would throw it away for a bisection).
+        if (next == x) break;
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
         const bool converged = std::abs(next - x) <= 2.0 * kEps * std::max(1.0, std::abs(x));
         x = next;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,54 +43,115 @@ std::string armName(int c, const Contact& contact) {
 // the search looks there first: the boundary moves little between samples.
 class BoundaryDistance {
 public:
-  explicit BoundaryDistance(const std::vector<Vec2>& polygon) {
-    const size_t n = polygon.size();
-    for (size_t s = 0; s < n; ++s) {
-      const Vec2 ab = polygon[(s + 1) % n] - polygon[s];
-      segments_.push_back({polygon[s], ab, 1.0 / std::max(ab.squaredNorm(), 1e-300)});
+  explicit BoundaryDistance(const std::vector<Vec2>& polygon) : n_(static_cast<int>(polygon.size())) {
+    // Segment s at index s + 1, with the last segment copied before the first and the first two after
+    // the last: a segment's neighbours are then next to it, also across the seam.
+    for (int slot = 0; slot < n_ + 3; ++slot) {
+      const int s = n_ == 0 ? 0 : (slot - 1 + n_) % n_;
+      const Vec2 a = n_ == 0 ? Vec2::Zero() : polygon[static_cast<size_t>(s)];
+      const Vec2 ab = n_ == 0 ? Vec2::Zero() : Vec2(polygon[static_cast<size_t>((s + 1) % n_)] - a);
+      ax_.push_back(a.x());
+      ay_.push_back(a.y());
+      abx_.push_back(ab.x());
+      aby_.push_back(ab.y());
+      inverseLengthSquared_.push_back(1.0 / std::max(ab.squaredNorm(), 1e-300));
+    }
+    for (int first = 0; first < n_; first += kBlock) {
+      const int end = std::min(n_, first + kBlock);  // the block's last segment ends at vertex `end`
+      Vec2 centre = Vec2::Zero();
+      for (int v = first; v <= end; ++v) centre += polygon[static_cast<size_t>(v % n_)];
+      centre /= end - first + 1;
+      double radius = 0.0;
+      for (int v = first; v <= end; ++v)
+        radius = std::max(radius, (polygon[static_cast<size_t>(v % n_)] - centre).norm());
+      blocks_.push_back({centre.x(), centre.y(), radius * (1.0 + 1e-12)});
     }
   }
   double meanDistance(const std::vector<Vec2>& points) {
     if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
     double sum = 0.0;
-    for (size_t k = 0; k < points.size(); ++k) sum += std::sqrt(squaredDistance(points[k], cache_[k]));
+    for (size_t k = 0; k < points.size(); ++k)
+      sum += std::sqrt(squaredDistance(points[k].x(), points[k].y(), cache_[k]));
     return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
   }
 
 private:
-  struct Segment {
-    Vec2 a, ab;
-    double inverseLengthSquared;  // 1/m^2
-  };
-  double segmentSquaredDistance(const Vec2& p, int s) const {
-    const Segment& g = segments_[s];
-    const double t = std::clamp((p - g.a).dot(g.ab) * g.inverseLengthSquared, 0.0, 1.0);
-    return (g.a + t * g.ab - p).squaredNorm();
+  // Squared distances to the segments s and s + 1 (s may be -1 or n), m^2.
+  Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
+    using Map = Eigen::Map<const Eigen::Array2d>;
+    const size_t i = static_cast<size_t>(s + 1);
+    const Eigen::Array2d ax = Map(&ax_[i]), ay = Map(&ay_[i]), abx = Map(&abx_[i]), aby = Map(&aby_[i]);
+    const Eigen::Array2d t =
+        (((px - ax) * abx + (py - ay) * aby) * Map(&inverseLengthSquared_[i])).max(0.0).min(1.0);
+    const Eigen::Array2d ex = ax + t * abx - px, ey = ay + t * aby - py;
+    return ex * ex + ey * ey;
   }
-  double squaredDistance(const Vec2& p, int& cached) const {
-    const int n = static_cast<int>(segments_.size());
+  double segmentSquaredDistance(double px, double py, int s) const {
+    const size_t i = static_cast<size_t>(s + 1);
+    const double dx = px - ax_[i], dy = py - ay_[i];
+    const double t = std::clamp((dx * abx_[i] + dy * aby_[i]) * inverseLengthSquared_[i], 0.0, 1.0);
+    const double ex = ax_[i] + t * abx_[i] - px, ey = ay_[i] + t * aby_[i] - py;
+    return ex * ex + ey * ey;
+  }
+  double squaredDistance(double px, double py, int& cached) const {
+    const int n = n_;
     if (n == 0) return 0.0;
-    if (cached < 0) {  // first call: full search
-      cached = 0;
-      double best = segmentSquaredDistance(p, 0);
-      for (int s = 1; s < n; ++s)
-        if (const double d = segmentSquaredDistance(p, s); d < best) best = d, cached = s;
-      return best;
-    }
-    // Later calls: walk downhill from the last closest segment to the nearest local minimum.
-    double best = segmentSquaredDistance(p, cached);
-    for (int step : {+1, n - 1}) {
-      for (int moved = 0; moved < n; ++moved) {
-        const int next = cached + step >= n ? cached + step - n : cached + step;
-        const double d = segmentSquaredDistance(p, next);
+    if (cached < 0) return closestSegment(px, py, cached);  // first call
+    // Later calls: walk downhill from the last closest segment to the nearest local minimum, forwards
+    // and, when forwards does not descend, backwards. Mostly the segment is still the closest: its
+    // neighbours, evaluated together with it, say so.
+    const Eigen::Array2d before = pairSquaredDistance(px, py, cached - 1);  // cached - 1, cached
+    const Eigen::Array2d after = pairSquaredDistance(px, py, cached + 1);   // cached + 1, cached + 2
+    double best = before(1);
+    if (after(0) < best) {
+      best = after(0);
+      cached = cached + 1 == n ? 0 : cached + 1;
+      for (int step = 1; step < n; ++step) {
+        const int next = cached + 1 == n ? 0 : cached + 1;
+        const double d = segmentSquaredDistance(px, py, next);
         if (d >= best) break;
-        best = d;
-        cached = next;
+        best = d, cached = next;
+      }
+    } else if (before(0) < best) {
+      best = before(0);
+      cached = cached == 0 ? n - 1 : cached - 1;
+      for (int step = 1; step < n; ++step) {
+        const int next = cached == 0 ? n - 1 : cached - 1;
+        const double d = segmentSquaredDistance(px, py, next);
+        if (d >= best) break;
+        best = d, cached = next;
       }
     }
     return best;
   }
-  std::vector<Segment> segments_;
+  // The first call's search over all segments: the closest one, the first of equals, as a plain scan
+  // finds it. Blocks of segments whose bounding circle is farther than a distance already found are
+  // skipped (with a margin for rounding).
+  double closestSegment(double px, double py, int& cached) const {
+    double bound = 1e300;  // m^2, an upper bound of the answer: the blocks' first segments
+    for (size_t b = 0; b < blocks_.size(); ++b)
+      bound = std::min(bound, segmentSquaredDistance(px, py, static_cast<int>(b) * kBlock));
+    double best = 1e300;
+    cached = 0;
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      const Block& block = blocks_[b];
+      const double lower = std::hypot(px - block.cx, py - block.cy) - block.radius;
+      if (lower > 0.0 && lower * lower > bound * (1.0 + 1e-9)) continue;
+      const int end = std::min(n_, static_cast<int>(b + 1) * kBlock);
+      for (int s = static_cast<int>(b) * kBlock; s < end; ++s)
+        if (const double d = segmentSquaredDistance(px, py, s); d < best) best = d, cached = s;
+      bound = std::min(bound, best);
+    }
+    return best;
+  }
+  static constexpr int kBlock = 64;
+  struct Block {
+    double cx, cy, radius;  // m, a circle around the block's segments
+  };
+  std::vector<Block> blocks_;
+  int n_;
+  std::vector<double> ax_, ay_, abx_, aby_;   // m, segment starts and directions (padded, see above)
+  std::vector<double> inverseLengthSquared_;  // 1/m^2
   std::vector<int> cache_;
 };
 
@@ -135,18 +197,42 @@ private:
   double objectSize = 0.0;  // m, largest extent of the initial mesh
   double t_ = 0.0;          // s, the last sample time (the integrator's steps run ahead of it)
 
-  // Samples come from the last step's polynomial for only the components a sample reads (all
-  // positions, and what the contact forces need): cheaper than the whole state at every sample.
+  // Samples and frames come from the last step's polynomial (Taylor coefficients of the whole state,
+  // taken once per step), evaluated by Horner: far cheaper than CVodeGetDky at every sample. Its
+  // components are ordered so that the ones a sample reads come first (sampleRows of them: the
+  // boundary positions and what the contact forces need); a frame evaluates all of them.
   StiffIntegrator::LocalPolynomial polynomial;
-  bool polynomialCurrent = false;       // polynomial belongs to the integrator's last step
-  std::vector<int> heldVelocityColumn;  // per contact: polynomial column of its node's x velocity
-  Eigen::VectorXd sampleState;          // full size; valid in the polynomial's components
-  Eigen::VectorXd componentValues;      // the polynomial's components at the sample
-  std::vector<Vec2> heldAcceleration;   // m/s^2, per contact, at the sample
-  std::vector<Vec2> boundary;           // m, scratch
+  bool polynomialCurrent = false;      // polynomial belongs to the integrator's last step
+  int sampleRows = 0;                  // polynomial rows a sample evaluates (a prefix)
+  std::vector<int> heldVelocityRow;    // per contact: polynomial row of its node's x velocity
+  std::vector<int> rowOf;              // per state component: its polynomial row
+  Eigen::VectorXd rowValues;           // the polynomial's rows at the sample (the first sampleRows, or all)
+  Eigen::VectorXd frameState;          // scratch: the whole state at a frame
+  std::vector<Vec2> heldAcceleration;  // m/s^2, per contact, at the sample
+  std::vector<Vec2> boundary;          // m, scratch
+  std::vector<Vec2> frameTips;         // m, per contact: its node at the last frame (NaN before)
+  std::vector<Vec2> frameAngles;       // rad, per contact: the arm's angles there
 
+  // The pose (centroid and the rotation of the best rigid fit of rest to current positions) needs
+  // the sums x_c, y_c, sum a.(y - c), sum a x (y - c), a = rest - rest centroid: linear in the
+  // positions, so they are weights on the state, and their polynomials are formed once per step.
+  std::array<std::vector<double>, 4> poseWeights;  // per sum, per position component
+  Eigen::MatrixXd posePolynomial;                  // per sum, Taylor coefficients about tn
+  // The held nodes' accelerations (for the contact forces): the derivative of their velocity rows,
+  // x and y per contact, formed once per step.
+  Eigen::MatrixXd accelerationPolynomial;
+  Eigen::VectorXd sampleAccelerations;  // m/s^2, x y per contact, scratch
+  template <class Position>
+  std::array<double, 4> poseSumsOf(const Position& position) const;  // position(n): node n, m
+  std::array<double, 4> poseSums(const double* positions) const;
+  std::array<double, 4> poseSumsFromPolynomial(int power) const;
+
+  /// The polynomial's first `rows` rows at t (s).
+  void evaluatePolynomial(double t, int rows, Eigen::VectorXd& values) const;
+  void setUpSampling();
   bool recordAt(double t, bool frameToo);
-  void record(double t, const Eigen::VectorXd& y, bool frameToo);
+  /// values: the state's components in the polynomial's row order (all of them for a frame).
+  void record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose, bool frameToo);
   bool checkState();
 };
 
@@ -285,42 +371,122 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
       [dyn](double, const double* y, SparseMatrix& J) { return dyn->jacobian(y, J); }, options);
   boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon_);
 
-  const int N = mesh_.nodeCount();
-  std::vector<int>& components = polynomial.components;
-  for (int i = 0; i < 2 * N; ++i) components.push_back(i);
-  for (int i : dynamics->heldInternalForceInputs())
-    if (i >= 2 * N) components.push_back(i);
-  for (const Contact& c : contacts_) {
-    const auto column = std::lower_bound(components.begin(), components.end(), 2 * N + 2 * c.node);
-    heldVelocityColumn.push_back(static_cast<int>(column - components.begin()));
-  }
+  setUpSampling();
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
-  sampleState = dynamics->restState();
+  const Eigen::VectorXd rest = dynamics->restState();
   Eigen::VectorXd ydot(dynamics->size());
-  dynamics->rhs(sampleState.data(), ydot.data());
+  dynamics->rhs(rest.data(), ydot.data());
   for (const Contact& c : contacts_)
     heldAcceleration.push_back(ydot.segment<2>(dynamics->velocityOffset() + 2 * c.node));
-  record(0.0, sampleState, true);
+  rowValues.resize(rest.size());
+  for (size_t r = 0; r < polynomial.components.size(); ++r)
+    rowValues[static_cast<Eigen::Index>(r)] = rest[polynomial.components[r]];
+  record(0.0, rowValues, poseSums(rest.data()), true);
+}
+
+void ShapingEngine::setUpSampling() {
+  const int N = mesh_.nodeCount();
+  const int size = dynamics->size();
+  std::vector<bool> perSample(static_cast<size_t>(size), false);
+  for (int b : mesh_.boundary) perSample[2 * b] = perSample[2 * b + 1] = true;
+  for (int i : dynamics->heldInternalForceInputs()) perSample[i] = true;
+  std::vector<int>& components = polynomial.components;
+  components.clear();
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 0; i < size; ++i)
+      if (perSample[i] == (pass == 0)) components.push_back(i);
+  sampleRows = static_cast<int>(std::count(perSample.begin(), perSample.end(), true));
+  rowOf.assign(static_cast<size_t>(size), 0);
+  for (size_t r = 0; r < components.size(); ++r) rowOf[components[r]] = static_cast<int>(r);
+  // Readers take a node's y component from the row after its x (CoupledDynamics::heldInternalForce,
+  // the accelerations below): both are always in the same pass, so they are.
+  for (int i = 0; i < 4 * N; i += 2)
+    if (rowOf[i + 1] != rowOf[i] + 1) throw std::logic_error("sampling rows: y does not follow x");
+  for (const Contact& c : contacts_) heldVelocityRow.push_back(rowOf[2 * N + 2 * c.node]);
+
+  Vec2 c0 = Vec2::Zero(), sumA = Vec2::Zero();
+  for (const Vec2& p : mesh_.nodes) c0 += p;
+  c0 /= N;
+  for (const Vec2& p : mesh_.nodes) sumA += p - c0;  // zero but for rounding
+  for (auto& w : poseWeights) w.assign(static_cast<size_t>(2 * N), 0.0);
+  for (int n = 0; n < N; ++n) {
+    const Vec2 a = mesh_.nodes[n] - c0;
+    // x_c, y_c; sum a.(y_n - c) = sum (a - A/N).y_n; sum a x (y_n - c) = sum (a - A/N) x y_n.
+    poseWeights[0][2 * n] = poseWeights[1][2 * n + 1] = 1.0 / N;
+    poseWeights[2][2 * n] = a.x() - sumA.x() / N;
+    poseWeights[2][2 * n + 1] = a.y() - sumA.y() / N;
+    poseWeights[3][2 * n] = -(a.y() - sumA.y() / N);
+    poseWeights[3][2 * n + 1] = a.x() - sumA.x() / N;
+  }
+}
+
+template <class Position>
+std::array<double, 4> ShapingEngine::poseSumsOf(const Position& position) const {
+  // The weights of x_c on y components and of y_c on x components are zero and left out.
+  const auto& [wx, wy, wc, ws] = poseWeights;
+  std::array<double, 4> sums{};
+  for (size_t n = 0; 2 * n < wx.size(); ++n) {
+    const Vec2 p = position(static_cast<int>(n));
+    sums[0] += wx[2 * n] * p.x();
+    sums[1] += wy[2 * n + 1] * p.y();
+    sums[2] += wc[2 * n] * p.x();
+    sums[2] += wc[2 * n + 1] * p.y();
+    sums[3] += ws[2 * n] * p.x();
+    sums[3] += ws[2 * n + 1] * p.y();
+  }
+  return sums;
+}
+
+std::array<double, 4> ShapingEngine::poseSums(const double* positions) const {
+  return poseSumsOf([positions](int n) { return Vec2(positions[2 * n], positions[2 * n + 1]); });
+}
+
+std::array<double, 4> ShapingEngine::poseSumsFromPolynomial(int power) const {
+  const double* column = polynomial.c.data() + static_cast<Eigen::Index>(power) * polynomial.c.rows();
+  return poseSumsOf([this, column](int n) { return Eigen::Map<const Vec2>(column + rowOf[2 * n]).eval(); });
+}
+
+void ShapingEngine::evaluatePolynomial(double t, int rows, Eigen::VectorXd& values) const {
+  values.resize(polynomial.c.rows());
+  polynomial.values(t, rows, values.data());
 }
 
 bool ShapingEngine::recordAt(double t, bool frameToo) {
-  if (!polynomialCurrent) polynomialCurrent = integrator->localPolynomial(polynomial);
-  if (!polynomialCurrent) return false;
-  if (frameToo) {
-    if (!integrator->interpolate(t, sampleState)) return false;  // a frame draws tensions: the whole state
-  } else {
-    polynomial.values(t, componentValues);
-    for (size_t j = 0; j < polynomial.components.size(); ++j)
-      sampleState[polynomial.components[j]] = componentValues[static_cast<Eigen::Index>(j)];
+  if (!polynomialCurrent) {
+    polynomialCurrent = integrator->localPolynomial(polynomial);
+    if (!polynomialCurrent) return false;
+    const Eigen::Index powers = polynomial.c.cols();
+    posePolynomial.resize(4, powers);
+    for (Eigen::Index k = 0; k < powers; ++k) {
+      const std::array<double, 4> sums = poseSumsFromPolynomial(static_cast<int>(k));
+      for (int j = 0; j < 4; ++j) posePolynomial(j, k) = sums[static_cast<size_t>(j)];
+    }
+    const Eigen::Index contacts = static_cast<Eigen::Index>(contacts_.size());
+    accelerationPolynomial.setZero(2 * contacts, std::max<Eigen::Index>(powers - 1, 1));
+    for (Eigen::Index c = 0; c < contacts; ++c)
+      for (Eigen::Index k = 1; k < powers; ++k)
+        for (int axis = 0; axis < 2; ++axis)
+          accelerationPolynomial(2 * c + axis, k - 1) =
+              static_cast<double>(k) * polynomial.c(heldVelocityRow[static_cast<size_t>(c)] + axis, k);
   }
+  // A frame draws tensions: the whole state.
+  evaluatePolynomial(t, frameToo ? static_cast<int>(polynomial.components.size()) : sampleRows, rowValues);
+  const double dt = t - polynomial.tn;
+  sampleAccelerations.resize(accelerationPolynomial.rows());
+  evaluateTaylor(accelerationPolynomial, static_cast<int>(accelerationPolynomial.rows()), dt,
+                 sampleAccelerations.data());
   for (size_t c = 0; c < contacts_.size(); ++c)
-    heldAcceleration[c] =
-        Vec2(polynomial.rate(heldVelocityColumn[c], t), polynomial.rate(heldVelocityColumn[c] + 1, t));
-  record(t, sampleState, frameToo);
+    heldAcceleration[c] = sampleAccelerations.segment<2>(2 * static_cast<Eigen::Index>(c));
+  std::array<double, 4> pose{};
+  evaluateTaylor(posePolynomial, 4, dt, pose.data());
+  record(t, rowValues, pose, frameToo);
   return true;
 }
 
-void ShapingEngine::record(double t, const Eigen::VectorXd& y, bool frameToo) {
+void ShapingEngine::record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose,
+                           bool frameToo) {
+  const double* v = values.data();
+  auto position = [this, v](int node) { return Vec2(v[rowOf[2 * node]], v[rowOf[2 * node + 1]]); };
   const int N = mesh_.nodeCount();
   Sample s;
   s.t = t;
@@ -330,41 +496,42 @@ void ShapingEngine::record(double t, const Eigen::VectorXd& y, bool frameToo) {
   s.contactForce.reserve(contacts_.size());
   for (size_t c = 0; c < contacts_.size(); ++c) {
     const int node = contacts_[c].node;
-    sq += (y.segment<2>(2 * node) - contacts_[c].target).squaredNorm();
+    sq += (position(node) - contacts_[c].target).squaredNorm();
     s.contactForce.push_back(scenario_.plant.nodeMass * heldAcceleration[c] -
-                             dynamics->heldInternalForce(y.data(), static_cast<int>(c)));
+                             dynamics->heldInternalForce(v, rowOf.data(), static_cast<int>(c)));
   }
   s.rmsError = contacts_.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts_.size()));
   boundary.clear();
-  for (int b : mesh_.boundary) boundary.push_back(y.segment<2>(2 * b));
+  for (int b : mesh_.boundary) boundary.push_back(position(b));
   s.area = polygonArea(boundary);
   s.areaError = std::abs(s.area - desiredArea_);
   s.boundaryError = boundaryDistance->meanDistance(boundary);
   // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
-  Vec2 c = Vec2::Zero(), c0 = Vec2::Zero();
-  for (int n = 0; n < N; ++n) c += y.segment<2>(2 * n), c0 += mesh_.nodes[n];
-  c /= N;
-  c0 /= N;
-  double sinSum = 0.0, cosSum = 0.0;
-  for (int n = 0; n < N; ++n) {
-    const Vec2 a = mesh_.nodes[n] - c0, b = y.segment<2>(2 * n) - c;
-    cosSum += a.dot(b);
-    sinSum += a.x() * b.y() - a.y() * b.x();
-  }
-  s.pose = Eigen::Vector3d(c.x(), c.y(), std::atan2(sinSum, cosSum));
+  s.pose = Eigen::Vector3d(pose[0], pose[1], std::atan2(pose[3], pose[2]));
   recording_.samples.push_back(std::move(s));
 
   if (!frameToo) return;
+  const Eigen::VectorXd& y = frameState;
+  frameState.resize(values.size());
+  for (size_t r = 0; r < polynomial.components.size(); ++r)
+    frameState[polynomial.components[r]] = v[static_cast<Eigen::Index>(r)];
   Frame f;
   f.t = t;
+  f.armAngles.reserve(2 * contacts_.size());
   f.nodes.assign(y.data(), y.data() + 2 * N);
   const std::vector<double> T = dynamics->tensions(y.data());
   f.tension.assign(T.begin(), T.end());
+  frameTips.resize(contacts_.size(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+  frameAngles.resize(contacts_.size());
   for (size_t k = 0; k < contacts_.size(); ++k) {
-    const auto q = dynamics->model().arms[k].inverseKinematics(y.segment<2>(2 * contacts_[k].node));
-    const Vec2 angles = q ? *q : Vec2::Zero();  // an arm that lost its node has already stopped the run
-    f.armAngles.push_back(static_cast<float>(angles.x()));
-    f.armAngles.push_back(static_cast<float>(angles.y()));
+    const Vec2 tip = y.segment<2>(2 * contacts_[k].node);
+    if (tip != frameTips[k]) {  // a settled node stays bit for bit where it is: its angles too
+      const auto q = dynamics->model().arms[k].inverseKinematics(tip);
+      frameTips[k] = tip;
+      frameAngles[k] = q ? *q : Vec2::Zero();  // an arm that lost its node has already stopped the run
+    }
+    f.armAngles.push_back(static_cast<float>(frameAngles[k].x()));
+    f.armAngles.push_back(static_cast<float>(frameAngles[k].y()));
   }
   recording_.frames.push_back(std::move(f));
 }
@@ -464,7 +631,16 @@ Snapshot Simulation::snapshot() const { return engine_->snapshot(); }
 Snapshot ShapingEngine::snapshot() const {
   const ShapingEngine& e = *this;
   Eigen::VectorXd y = integrator->state();
-  if (integrator->steps() > 0) integrator->interpolate(t_, y);  // the steps run ahead of the last sample
+  // The steps run ahead of the last sample: the state there from the last step's polynomial when the
+  // last sample took it, else from the integrator.
+  if (polynomialCurrent) {
+    Eigen::VectorXd values;
+    evaluatePolynomial(t_, static_cast<int>(polynomial.components.size()), values);
+    for (size_t r = 0; r < polynomial.components.size(); ++r)
+      y[polynomial.components[r]] = values[static_cast<Eigen::Index>(r)];
+  } else if (integrator->steps() > 0) {
+    integrator->interpolate(t_, y);
+  }
   Snapshot s;
   s.t = e.time();
   const int N = e.mesh_.nodeCount();

@@ -233,10 +233,40 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   return ok;
 }
 
-void StiffIntegrator::LocalPolynomial::values(double t, Eigen::VectorXd& out) const {
-  const double dt = t - tn;
-  out = c.col(c.cols() - 1);
-  for (Eigen::Index k = c.cols() - 2; k >= 0; --k) out = out * dt + c.col(k);
+// Horner, eight rows at a time through all powers (c is column-major: a column is contiguous), so that
+// the partial sums stay in (vector) registers.
+void evaluateTaylor(const Eigen::MatrixXd& coefficients, int rows, double dt, double* out) {
+  using Pair = Eigen::Array2d;
+  using PairMap = Eigen::Map<const Pair>;
+  const Eigen::Index n = coefficients.rows();
+  const Eigen::Index order = coefficients.cols() - 1;
+  const double* c = coefficients.data();
+  double* v = out;
+  int r = 0;
+  for (; r + 7 < rows; r += 8) {
+    const double* top = c + order * n + r;
+    Pair v0 = PairMap(top), v1 = PairMap(top + 2), v2 = PairMap(top + 4), v3 = PairMap(top + 6);
+    for (Eigen::Index k = order - 1; k >= 0; --k) {
+      const double* ck = c + k * n + r;
+      v0 = v0 * dt + PairMap(ck);
+      v1 = v1 * dt + PairMap(ck + 2);
+      v2 = v2 * dt + PairMap(ck + 4);
+      v3 = v3 * dt + PairMap(ck + 6);
+    }
+    Eigen::Map<Pair>(v + r) = v0;
+    Eigen::Map<Pair>(v + r + 2) = v1;
+    Eigen::Map<Pair>(v + r + 4) = v2;
+    Eigen::Map<Pair>(v + r + 6) = v3;
+  }
+  for (; r < rows; ++r) {
+    double v0 = c[order * n + r];
+    for (Eigen::Index k = order - 1; k >= 0; --k) v0 = v0 * dt + c[k * n + r];
+    v[r] = v0;
+  }
+}
+
+void StiffIntegrator::LocalPolynomial::values(double t, int rows, double* out) const {
+  evaluateTaylor(c, rows, t - tn, out);
 }
 
 double StiffIntegrator::LocalPolynomial::rate(int j, double t) const {

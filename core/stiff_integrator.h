@@ -13,6 +13,9 @@
 
 namespace rheo {
 
+/// sum_k c(r, k) dt^k for the rows r < rows of the coefficients c into out[r].
+void evaluateTaylor(const Eigen::MatrixXd& c, int rows, double dt, double* out);
+
 class StiffIntegrator {
 public:
   using Vector = Eigen::VectorXd;
@@ -47,8 +50,8 @@ public:
     double tn = 0.0;              // s
     std::vector<int> components;  // indices into y
     Eigen::MatrixXd c;            // components.size() x (order + 1): one column per power
-    /// All components at t (Horner over whole columns).
-    void values(double t, Eigen::VectorXd& out) const;
+    /// The first `rows` components at t into out.
+    void values(double t, int rows, double* out) const;
     double rate(int j, double t) const;
   };
 

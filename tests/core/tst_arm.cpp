@@ -20,6 +20,7 @@ using Mat2 = TwoLinkArm::Mat2;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // The paper's arm (header defaults) and a deliberately lopsided one, so that l1 != l2 opens an
 // inner hole in the workspace and lc, I differ between the links.
@@ -298,6 +299,41 @@ private slots:
     const std::optional<Vec2> qm = mirrored.inverseKinematics(arm.endEffector(Vec2(q1, q2)));
     QVERIFY(qm.has_value());
     QVERIFY(std::abs((*qm)(1) + (*q)(1)) < 1e-10);
+  }
+
+  // The shared terms are the matrices the separate accessors give, and termsAt(p) (no trigonometry)
+  // agrees with the terms at the angles inverse kinematics finds for p.
+  void termsMatchSeparateAccessors_data() { addStateRows(); }
+  void termsMatchSeparateAccessors() {
+    QFETCH(int, armIndex);
+    QFETCH(double, q1);
+    QFETCH(double, q2);
+    QFETCH(double, qd1);
+    QFETCH(double, qd2);
+    const TwoLinkArm arm(armByIndex(armIndex), kBase, q2 >= 0 ? +1 : -1);
+    const Vec2 q(q1, q2), qd(qd1, qd2);
+    const rheo::ArmTerms t = arm.terms(q);
+    const double l = arm.reach();
+    QVERIFY((t.J - arm.jacobian(q)).cwiseAbs().maxCoeff() <= 4 * kEps * l);
+    QVERIFY((t.M - arm.massMatrix(q)).cwiseAbs().maxCoeff() <= 4 * kEps * arm.massMatrix(q).norm());
+    const double rates = 1.0 + qd.squaredNorm();
+    QVERIFY((arm.jacobianDotTimes(t, qd) - arm.jacobianDot(q, qd) * qd).cwiseAbs().maxCoeff() <=
+            16 * kEps * l * rates);
+    QVERIFY((TwoLinkArm::coriolisTimes(t, qd) - arm.coriolis(q, qd) * qd).cwiseAbs().maxCoeff() <=
+            16 * kEps * arm.massMatrix(q).norm() * rates);
+
+    const Vec2 p = arm.endEffector(q);
+    const std::optional<rheo::ArmTerms> at = arm.termsAt(p);
+    const std::optional<Vec2> qIk = arm.inverseKinematics(p);
+    QCOMPARE(at.has_value(), qIk.has_value());
+    if (!at) return;
+    const rheo::ArmTerms ref = arm.terms(*qIk);
+    const double error =
+        std::max({std::abs(at->c1 - ref.c1), std::abs(at->s1 - ref.s1), std::abs(at->c12 - ref.c12),
+                  std::abs(at->s12 - ref.s12), std::abs(at->c2 - ref.c2), std::abs(at->s2 - ref.s2)});
+    // Both forms share cos q2 and sin q2; the rest differ by the rounding of atan2, of q1 + q2 and of
+    // the sines and cosines (1.5 eps at most on these rows).
+    QVERIFY2(error <= 8 * kEps, QByteArray::number(error / kEps) + " eps");
   }
 
   void inverseKinematicsRejectsUnreachablePoints_data() {

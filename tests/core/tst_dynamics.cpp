@@ -240,7 +240,8 @@ private slots:
         const double h = integrator.time() - t0;
         const double t = t0 + f * h;
         QVERIFY(integrator.interpolate(t, full));
-        p.values(t, values);
+        values.resize(static_cast<Eigen::Index>(p.components.size()));
+        p.values(t, static_cast<int>(p.components.size()), values.data());
         for (size_t j = 0; j < p.components.size(); ++j) {
           const int i = p.components[j];
           QVERIFY(std::abs(values[j] - full[i]) <= 1e-12 * (1.0 + std::abs(full[i])));

@@ -124,6 +124,41 @@ private slots:
     QVERIFY2(worst < 1e-6, qPrintable(QString("%1 m").arg(worst)));
     QVERIFY(tight.steps() > loose.steps());
   }
+
+  void lastSampleAndFrameDescribeTheSnapshot() {
+    // Samples read only some of the state, in the engine's own order; a frame and the snapshot read all
+    // of it. At a frame time in the transient, all three must describe the same state.
+    Scenario s = bundled("paper-set1-ellipse-n36.json");
+    s.integrator.tEnd = 0.3;  // a frame time
+    Simulation sim(s);
+    QCOMPARE(status(sim.run()), QString("ok"));
+    const Snapshot snap = sim.snapshot();
+    const Sample& last = sim.recording().samples.back();
+    const Frame& frame = sim.recording().frames.back();
+    QCOMPARE(last.t, snap.t);
+    QCOMPARE(frame.t, snap.t);
+    const int n = sim.mesh().nodeCount();
+    QCOMPARE(int(frame.nodes.size()), 2 * n);
+    Vec2 centroid = Vec2::Zero();
+    for (int k = 0; k < n; ++k) {
+      QCOMPARE(frame.nodes[2 * k], static_cast<float>(snap.nodes[k].x()));
+      QCOMPARE(frame.nodes[2 * k + 1], static_cast<float>(snap.nodes[k].y()));
+      centroid += snap.nodes[k];
+    }
+    centroid /= n;
+    std::vector<Vec2> boundary;
+    for (int b : sim.mesh().boundary) boundary.push_back(snap.nodes[b]);
+    QVERIFY(std::abs(polygonArea(boundary) - last.area) <= 1e-12 * last.area);
+    double sq = 0.0;
+    for (const Contact& c : sim.contacts()) sq += (snap.nodes[c.node] - c.target).squaredNorm();
+    const double rms = std::sqrt(sq / static_cast<double>(sim.contacts().size()));
+    QVERIFY2(std::abs(rms - last.rmsError) <= 1e-9 * last.rmsError, qPrintable(QString::number(rms)));
+    QVERIFY((centroid - last.pose.head<2>()).norm() <= 1e-15);
+    // The tensions of the frame are those of the snapshot (floats of the same doubles).
+    QCOMPARE(frame.tension.size(), snap.tension.size());
+    for (size_t e = 0; e < snap.tension.size(); ++e)
+      QCOMPARE(frame.tension[e], static_cast<float>(snap.tension[e]));
+  }
 };
 
 QTEST_APPLESS_MAIN(TestShaping)
