@@ -79,7 +79,8 @@ private:
   // Squared distances to the segments s and s + 1 (s may be -1 or n), m^2.
   Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
     using Map = Eigen::Map<const Eigen::Array2d>;
-    const size_t i = static_cast<size_t>(s + 1);
+    const int slot = s + 1;  // segment s is stored at s + 1 (see the constructor)
+    const auto i = static_cast<size_t>(slot);
     const Eigen::Array2d ax = Map(&ax_[i]), ay = Map(&ay_[i]), abx = Map(&abx_[i]), aby = Map(&aby_[i]);
     const Eigen::Array2d t =
         (((px - ax) * abx + (py - ay) * aby) * Map(&inverseLengthSquared_[i])).max(0.0).min(1.0);
@@ -87,7 +88,8 @@ private:
     return ex * ex + ey * ey;
   }
   double segmentSquaredDistance(double px, double py, int s) const {
-    const size_t i = static_cast<size_t>(s + 1);
+    const int slot = s + 1;  // segment s is stored at s + 1 (see the constructor)
+    const auto i = static_cast<size_t>(slot);
     const double dx = px - ax_[i], dy = py - ay_[i];
     const double t = std::clamp((dx * abx_[i] + dy * aby_[i]) * inverseLengthSquared_[i], 0.0, 1.0);
     const double ex = ax_[i] + t * abx_[i] - px, ey = ay_[i] + t * aby_[i] - py;
@@ -408,7 +410,7 @@ void ShapingEngine::setUpSampling() {
   for (const Vec2& p : mesh_.nodes) c0 += p;
   c0 /= N;
   for (const Vec2& p : mesh_.nodes) sumA += p - c0;  // zero but for rounding
-  for (auto& w : poseWeights) w.assign(static_cast<size_t>(2 * N), 0.0);
+  for (auto& w : poseWeights) w.assign(2 * static_cast<size_t>(N), 0.0);
   for (int n = 0; n < N; ++n) {
     const Vec2 a = mesh_.nodes[n] - c0;
     // x_c, y_c; sum a.(y_n - c) = sum (a - A/N).y_n; sum a x (y_n - c) = sum (a - A/N) x y_n.

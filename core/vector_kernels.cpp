@@ -47,6 +47,7 @@ realtype weightedRmsNorm(N_Vector x, N_Vector w) {
 
 // z = sum_j c_j X_j. z may be one of the X_j (CVODE passes z = X_0): each block of z is summed in a
 // local buffer first.
+// NOLINTNEXTLINE(readability-non-const-parameter): the signature is N_Vector_Ops' own
 int linearCombination(int count, realtype* c, N_Vector* X, N_Vector z) {
   constexpr sunindextype kBlock = 128;
   double sum[kBlock];
@@ -67,6 +68,7 @@ int linearCombination(int count, realtype* c, N_Vector* X, N_Vector z) {
 }
 
 // Z_j = a_j x + Y_j (Z_j may be Y_j).
+// NOLINTNEXTLINE(readability-non-const-parameter): the signature is N_Vector_Ops' own
 int scaleAddMulti(int count, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
   const sunindextype n = length(x);
   const double* xd = data(x);
