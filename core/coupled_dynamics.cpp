@@ -238,7 +238,7 @@ bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, co
   // The arm's terms straight from the tip position (no angles needed): J, M and C once for both the
   // controller and the plant.
   const auto terms = arm.termsAt(p);
-  if (!terms || std::abs(terms->J.determinant()) < 1e-12) return false;
+  if (!terms || !(std::abs(terms->J.determinant()) >= 1e-12)) return false;  // NaN terms too
   const Mat2& J = terms->J;
   const Vec2 qd = J.inverse() * pd;
 

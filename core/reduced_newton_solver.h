@@ -9,7 +9,7 @@
 // For the object's mesh that is 2N unknowns instead of 4N + NE (about 3.5 times fewer) with the
 // mesh's own node adjacency as pattern.
 //
-// CVODE refactors with a new gamma far more often than it re-evaluates J (Set 1: 50 setups, 7
+// CVODE refactors with a new gamma far more often than it re-evaluates J (Set 1: 51 setups, 7
 // Jacobians), and J's pattern never changes. So the first Jacobian works out, once, where every entry
 // of J goes in K; later factorisations only run through that list and let KLU refactor K with the
 // pivot order it chose the first time. K is formed from J and gamma directly: CVODE never forms A.
@@ -39,9 +39,9 @@ public:
   void solve(double* r) const;
 
 private:
-  // Where the entries of A go; positions are indices into A's value array.
+  // Where the entries of J go; positions are indices into J's value array.
   struct Entry {
-    std::int64_t a;  // position in A
+    std::int64_t a;  // position in J
     int row, col;    // within their blocks
   };
   struct InternalState {    // one s_k: its column of J_vs and its row of J_sx / J_sv

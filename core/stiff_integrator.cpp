@@ -28,12 +28,13 @@ struct StiffIntegrator::Impl {
   Jacobian jacobian;
   Sparse J;
   std::string lastMessage;
+  std::string linearSystemError;  // why linearSystem() failed fatally (CVODE's own message follows it)
   std::unique_ptr<ReducedNewtonSolver> reduced;  // when the system has the mechanical structure
   double gamma = 0.0;                            // of the Newton matrix I - gamma J, for `reduced`
   Vector derivativeScratch;  // localPolynomial(): one derivative of the whole state at a time
 
   // A direct linear solver for CVODE that factors the reduced system (core/reduced_newton_solver.h)
-  // of the Newton matrix CVODE forms from our Jacobian.
+  // of the Newton matrix I - gamma J, formed from our Jacobian in linearSystem().
   static SUNLinearSolver_Type reducedType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
   static SUNLinearSolver_ID reducedId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
   static int reducedSetup(SUNLinearSolver S, SUNMatrix) {
@@ -45,14 +46,15 @@ struct StiffIntegrator::Impl {
                           realtype gamma, void* user, N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     self->gamma = gamma;
-    *jcur = jok ? SUNFALSE : SUNTRUE;
+    *jcur = SUNFALSE;
     if (jok) return 0;
     if (const int flag = self->jacobian(t, N_VGetArrayPointer(y), self->J); flag != 0) return flag;
+    *jcur = SUNTRUE;  // counted as a Jacobian evaluation only once it succeeded
     self->J.makeCompressed();
     const Eigen::Map<const Sparse> map(self->J.rows(), self->J.cols(), self->J.nonZeros(),
                                        self->J.outerIndexPtr(), self->J.innerIndexPtr(), self->J.valuePtr());
     if (self->reduced->setJacobian(map)) return 0;
-    self->lastMessage = "the Jacobian lost the mechanical structure the reduced Newton solve needs";
+    self->linearSystemError = "the Jacobian lost the mechanical structure the reduced Newton solve needs";
     return -1;
   }
   static int reducedSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
@@ -158,9 +160,8 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // BDF of order 3 to 5 is unstable for modes near the imaginary axis. The robust loop's boundary
       // layer (eq. 33, gain rho^2 / lambda) makes such modes in its reaching phase: without the
       // detection CVODE stays at high order and shrinks the step to ~1e-7 s instead (Task 2 square,
-      // robust: 773 000 steps for the first 0.05 s, 3 500 with it). Relaxation runs are unaffected.
-      CVodeSetStabLimDet(im.mem, SUNTRUE) != CV_SUCCESS ||
-      (options.setupEveryStep && CVodeSetLSetupFrequency(im.mem, 1) != CV_SUCCESS))
+      // robust: 773 000 steps for the first 0.05 s, 3 500 with it). Set 1 took 368 steps without, 369 with.
+      CVodeSetStabLimDet(im.mem, SUNTRUE) != CV_SUCCESS)
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }
 
@@ -178,6 +179,7 @@ bool StiffIntegrator::accept(int cvodeFlag, double tReached) {
   } else {
     error_ = impl_->lastMessage;
   }
+  if (!impl_->linearSystemError.empty()) error_ = impl_->linearSystemError + " (" + error_ + ")";
   return false;
 }
 

@@ -27,11 +27,10 @@ public:
 
   struct Options {
     double relTol = 1e-6;
-    Vector absTol;                // one per component
-    double maxStep = 0.5;         // s
-    long maxSteps = 200000;       // per advance call
-    int maxOrder = 5;             // BDF order limit (1..5)
-    bool setupEveryStep = false;  // fresh Jacobian and factorisation every step
+    Vector absTol;           // one per component
+    double maxStep = 0.5;    // s
+    long maxSteps = 200000;  // per advance call
+    int maxOrder = 5;        // BDF order limit (1..5)
     /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending
     /// on internal states only through itself; the Newton systems are then reduced to n unknowns
     /// (core/reduced_newton_solver.h). 0: KLU on the whole system.
