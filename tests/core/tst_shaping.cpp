@@ -125,26 +125,24 @@ private slots:
     QVERIFY(tight.steps() > loose.steps());
   }
 
+  void lastSampleAndFrameDescribeTheSnapshot_data() {
+    QTest::addColumn<double>("t");
+    QTest::newRow("frame time") << 0.3;
+    QTest::newRow("sample only") << 0.31;
+  }
   void lastSampleAndFrameDescribeTheSnapshot() {
     // Samples read only some of the state, in the engine's own order; a frame and the snapshot read all
-    // of it. At a frame time in the transient, all three must describe the same state.
-    Scenario s = bundled("paper-set1-ellipse-n36.json");
-    s.integrator.tEnd = 0.3;  // a frame time
-    Simulation sim(s);
-    QCOMPARE(status(sim.run()), QString("ok"));
+    // of it. In the transient, with the last step running past the sample time (the run goes on to
+    // 60 s), they must describe the same state.
+    QFETCH(double, t);
+    Simulation sim(bundled("paper-set1-ellipse-n36.json"));
+    QCOMPARE(status(sim.advanceTo(t)), QString("ready"));
     const Snapshot snap = sim.snapshot();
     const Sample& last = sim.recording().samples.back();
-    const Frame& frame = sim.recording().frames.back();
     QCOMPARE(last.t, snap.t);
-    QCOMPARE(frame.t, snap.t);
     const int n = sim.mesh().nodeCount();
-    QCOMPARE(int(frame.nodes.size()), 2 * n);
     Vec2 centroid = Vec2::Zero();
-    for (int k = 0; k < n; ++k) {
-      QCOMPARE(frame.nodes[2 * k], static_cast<float>(snap.nodes[k].x()));
-      QCOMPARE(frame.nodes[2 * k + 1], static_cast<float>(snap.nodes[k].y()));
-      centroid += snap.nodes[k];
-    }
+    for (int k = 0; k < n; ++k) centroid += snap.nodes[k];
     centroid /= n;
     std::vector<Vec2> boundary;
     for (int b : sim.mesh().boundary) boundary.push_back(snap.nodes[b]);
@@ -153,7 +151,18 @@ private slots:
     for (const Contact& c : sim.contacts()) sq += (snap.nodes[c.node] - c.target).squaredNorm();
     const double rms = std::sqrt(sq / static_cast<double>(sim.contacts().size()));
     QVERIFY2(std::abs(rms - last.rmsError) <= 1e-9 * last.rmsError, qPrintable(QString::number(rms)));
-    QVERIFY((centroid - last.pose.head<2>()).norm() <= 1e-15);
+    QVERIFY2((centroid - last.pose.head<2>()).norm() <= 1e-15,
+             qPrintable(QString::number((centroid - last.pose.head<2>()).norm())));
+    const Frame& frame = sim.recording().frames.back();
+    if (frame.t != snap.t) {
+      QCOMPARE(t, 0.31);  // not a frame time
+      return;
+    }
+    QCOMPARE(int(frame.nodes.size()), 2 * n);
+    for (int k = 0; k < n; ++k) {
+      QCOMPARE(frame.nodes[2 * k], static_cast<float>(snap.nodes[k].x()));
+      QCOMPARE(frame.nodes[2 * k + 1], static_cast<float>(snap.nodes[k].y()));
+    }
     // The tensions of the frame are those of the snapshot (floats of the same doubles).
     QCOMPARE(frame.tension.size(), snap.tension.size());
     for (size_t e = 0; e < snap.tension.size(); ++e)
