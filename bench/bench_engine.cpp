@@ -75,20 +75,12 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
   state.counters["wall_per_sim_s"] =
       benchmark::Counter(tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s, 2.0)
-    ->Arg(145)
-    ->Arg(1000)
-    ->Arg(5000)
-    ->Arg(20000)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s, 60.0)
-    ->Arg(145)
-    ->Arg(1000)
-    ->Arg(5000)
-    ->Arg(20000)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+void meshSizes(benchmark::internal::Benchmark* b) {
+  for (int nodes : {145, 1000, 5000, 20000}) b->Arg(nodes);
+  b->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s, 2.0)->Apply(meshSizes);
+BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s, 60.0)->Apply(meshSizes);
 
 // The GUI's path: advance by a fixed 1/60 s of simulated time per frame (real-time playback).
 void interactiveFrame(benchmark::State& state) {

@@ -18,6 +18,12 @@ using paper_runs::bundled;
 using paper_runs::settlingTime;
 using paper_runs::status;
 
+void bothShapes() {
+  QTest::addColumn<QString>("shape");
+  QTest::newRow("ellipse") << "ellipse";
+  QTest::newRow("square") << "square";
+}
+
 }  // namespace
 
 class TestRobustness : public QObject {
@@ -34,11 +40,7 @@ private slots:
     QVERIFY(bundled("paper-task2-ellipse-robust.json").controller.robust.enabled);
   }
 
-  void robustLoopConvergesTenTimesSooner_data() {
-    QTest::addColumn<QString>("shape");
-    QTest::newRow("ellipse") << "ellipse";
-    QTest::newRow("square") << "square";
-  }
+  void robustLoopConvergesTenTimesSooner_data() { bothShapes(); }
   void robustLoopConvergesTenTimesSooner() {
     QFETCH(QString, shape);
     Simulation nominal(bundled("paper-task2-" + shape + "-nominal.json"));
@@ -58,11 +60,7 @@ private slots:
   // is unstable. Without CVODE's stability limit detection the square run took 773 000 steps (two
   // minutes) for its first 0.05 s on one machine. With it, 3 500 - 12 500 steps: the count moves with
   // any round-off change, hence the wide limit.
-  void reachingPhaseTakesFewSteps_data() {
-    QTest::addColumn<QString>("shape");
-    QTest::newRow("ellipse") << "ellipse";
-    QTest::newRow("square") << "square";
-  }
+  void reachingPhaseTakesFewSteps_data() { bothShapes(); }
   void reachingPhaseTakesFewSteps() {
     QFETCH(QString, shape);
     Scenario s = bundled("paper-task2-" + shape + "-robust.json");
