@@ -100,11 +100,11 @@ private:
 
   // The pose (centroid and the rotation of the best rigid fit of rest to current positions) needs
   // the sums x_c, y_c, sum a.(y - c), sum a x (y - c), a = rest - rest centroid: linear in the
-  // positions, so they are weights on the state, and their polynomials are formed once per step.
-  std::array<std::vector<double>, 4> poseWeights;  // per sum, per position component
-  Eigen::MatrixXd posePolynomial;                  // per sum, Taylor coefficients about tn
+  // positions, so their polynomials are formed once per step.
+  std::vector<Vec2> restOffsets;   // m, per node: a - (sum of a) / N, so that the sums need not subtract c
+  Eigen::MatrixXd posePolynomial;  // per sum, Taylor coefficients about tn
   // The held nodes' accelerations (for the contact forces): the derivative of their velocity rows,
-  // x and y per contact, formed once per step.
+  // x and y per contact, formed once per step (cheaper than LocalPolynomial::rate at every sample).
   Eigen::MatrixXd accelerationPolynomial;
   Eigen::VectorXd sampleAccelerations;  // m/s^2, x y per contact, scratch
   template <class Position>
@@ -293,32 +293,24 @@ void ShapingEngine::setUpSampling() {
   for (const Vec2& p : mesh_.nodes) c0 += p;
   c0 /= N;
   for (const Vec2& p : mesh_.nodes) sumA += p - c0;  // zero but for rounding
-  for (auto& w : poseWeights) w.assign(2 * static_cast<size_t>(N), 0.0);
-  for (int n = 0; n < N; ++n) {
-    const Vec2 a = mesh_.nodes[n] - c0;
-    // x_c, y_c; sum a.(y_n - c) = sum (a - A/N).y_n; sum a x (y_n - c) = sum (a - A/N) x y_n.
-    poseWeights[0][2 * n] = poseWeights[1][2 * n + 1] = 1.0 / N;
-    poseWeights[2][2 * n] = a.x() - sumA.x() / N;
-    poseWeights[2][2 * n + 1] = a.y() - sumA.y() / N;
-    poseWeights[3][2 * n] = -(a.y() - sumA.y() / N);
-    poseWeights[3][2 * n + 1] = a.x() - sumA.x() / N;
-  }
+  // sum a.(y_n - c) = sum (a - A/N).y_n; sum a x (y_n - c) = sum (a - A/N) x y_n.
+  restOffsets.clear();
+  for (const Vec2& p : mesh_.nodes) restOffsets.push_back(p - c0 - sumA / N);
 }
 
 template <class Position>
 std::array<double, 4> ShapingEngine::poseSumsOf(const Position& position) const {
-  // The weights of x_c on y components and of y_c on x components are zero and left out.
-  const auto& [wx, wy, wc, ws] = poseWeights;
   std::array<double, 4> sums{};
-  for (size_t n = 0; 2 * n < wx.size(); ++n) {
+  for (size_t n = 0; n < restOffsets.size(); ++n) {
     const Vec2 p = position(static_cast<int>(n));
-    sums[0] += wx[2 * n] * p.x();
-    sums[1] += wy[2 * n + 1] * p.y();
-    sums[2] += wc[2 * n] * p.x();
-    sums[2] += wc[2 * n + 1] * p.y();
-    sums[3] += ws[2 * n] * p.x();
-    sums[3] += ws[2 * n + 1] * p.y();
+    const Vec2& a = restOffsets[n];
+    sums[0] += p.x();
+    sums[1] += p.y();
+    sums[2] += a.dot(p);
+    sums[3] += a.x() * p.y() - a.y() * p.x();
   }
+  sums[0] /= static_cast<double>(restOffsets.size());
+  sums[1] /= static_cast<double>(restOffsets.size());
   return sums;
 }
 
