@@ -5,17 +5,32 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
 namespace rheo {
 namespace {
 
-// CSV text built by appending to one string: forces.csv of a 200 s run has 720 000 rows.
+// The longest text std::to_chars gives a double ("-2.2250738585072014e-308") and a long.
+constexpr std::size_t kDoubleChars = 24;
+constexpr std::size_t kLongChars = 20;
+
+// Streamed CSV text is handed on in pieces of about this size (bytes).
+constexpr std::size_t kPiece = std::size_t{1} << 18;
+
+// CSV text built by appending to a string: forces.csv of Set 1 is 20 MB (216 000 rows), of a 200 s run
+// 66 MB. With a sink, the text goes to it in pieces, so that a file is written from one small buffer
+// (fresh memory costs a page fault per 4 kB, which is slow on virtual machines); without one, the
+// string reserves the longest possible text at once (growing by doubling copied it twice over; only
+// the pages written are touched).
 class CsvText {
 public:
-  explicit CsvText(const char* header, std::size_t rows) {
-    text_.reserve(rows * 64 + 128);
+  CsvText(const char* header, std::size_t rows, std::size_t doublesPerRow, std::size_t otherCharsPerRow,
+          const TextSink* sink)
+      : sink_(sink) {
+    const std::size_t longestRow = doublesPerRow * (kDoubleChars + 1) + otherCharsPerRow + 1;
+    text_.reserve(sink_ ? kPiece + longestRow : rows * longestRow + 256);
     text_ += header;
     text_ += '\n';
   }
@@ -40,10 +55,23 @@ public:
     text_ += ',';
     return *this;
   }
-  void endRow() { text_ += '\n'; }
-  std::string take() { return std::move(text_); }
+  void endRow() {
+    text_ += '\n';
+    if (sink_ && text_.size() >= kPiece) flush();
+  }
+  /// The text, or with a sink the rest of it handed on (and an empty string).
+  std::string take() {
+    if (!sink_) return std::move(text_);
+    flush();
+    return {};
+  }
 
 private:
+  void flush() {
+    (*sink_)(text_);
+    text_.clear();
+  }
+  const TextSink* sink_;
   std::string text_;
 };
 
@@ -51,9 +79,10 @@ constexpr int kDesiredShapePoints = 512;  // divides the 4096-point polygon: kee
 
 }  // namespace
 
-std::string timeseriesCsv(const Simulation& sim) {
+std::string timeseriesCsv(const Simulation& sim, const TextSink* sink) {
   const auto& samples = sim.recording().samples;
-  CsvText out("t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad", samples.size());
+  CsvText out("t_s,rms_error_m,area_m2,area_error_m2,boundary_error_m,x_m,y_m,theta_rad", samples.size(), 8,
+              0, sink);
   for (const Sample& s : samples) {
     out.num(s.t)
         .comma()
@@ -69,10 +98,11 @@ std::string timeseriesCsv(const Simulation& sim) {
   return out.take();
 }
 
-std::string forcesCsv(const Simulation& sim) {
+std::string forcesCsv(const Simulation& sim, const TextSink* sink) {
   const auto& contacts = sim.contacts();
   const auto& samples = sim.recording().samples;
-  CsvText out("t_s,contact,angle_deg,fx_N,fy_N,f_N", samples.size() * contacts.size());
+  CsvText out("t_s,contact,angle_deg,fx_N,fy_N,f_N", samples.size() * contacts.size(), 5, kLongChars + 1,
+              sink);
   for (const Sample& s : samples)
     for (size_t c = 0; c < s.contactForce.size() && c < contacts.size(); ++c) {
       const Vec2& f = s.contactForce[c];
@@ -84,7 +114,9 @@ std::string forcesCsv(const Simulation& sim) {
 
 std::string shapesCsv(const Simulation& sim) {
   const Mesh& mesh = sim.mesh();
-  CsvText out("kind,index,x_m,y_m", 4 * mesh.boundary.size() + kDesiredShapePoints);
+  CsvText out("kind,index,x_m,y_m",
+              3 * mesh.boundary.size() + kDesiredShapePoints + 2 * sim.contacts().size(), 2,
+              std::strlen("contact_initial") + kLongChars + 2, nullptr);
   auto write = [&out](const char* kind, const std::vector<Vec2>& points) {
     for (size_t k = 0; k < points.size(); ++k)
       out.text(kind)
@@ -112,9 +144,9 @@ std::string shapesCsv(const Simulation& sim) {
 
 namespace {
 // Pick and place: one row per sample and finger (issue 4).
-std::string graspCsv(const Simulation& sim) {
+std::string graspCsv(const Simulation& sim, const TextSink* sink) {
   const auto& samples = sim.recording().samples;
-  CsvText out("t_s,finger,normal_N,tangential_N,slip", samples.size() * 3);
+  CsvText out("t_s,finger,normal_N,tangential_N,slip", samples.size() * 3, 3, kLongChars + 1 + 2, sink);
   for (const Sample& s : samples)
     for (std::size_t f = 0; f < s.fingers.size(); ++f) {
       const FingerSample& g = s.fingers[f];
@@ -165,12 +197,15 @@ void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::stri
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create folder " + dir + ": " + ec.message());
   const std::filesystem::path d(dir);
-  writeFileAtomically((d / "timeseries.csv").string(), timeseriesCsv(sim));
-  writeFileAtomically((d / "forces.csv").string(), forcesCsv(sim));
+  const auto streamed = [&sim](std::string (*csv)(const Simulation&, const TextSink*)) {
+    return [&sim, csv](const TextSink& write) { csv(sim, &write); };
+  };
+  writeFileAtomically((d / "timeseries.csv").string(), streamed(&timeseriesCsv));
+  writeFileAtomically((d / "forces.csv").string(), streamed(&forcesCsv));
   writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
   if (sim.scenario().type == ScenarioType::PickAndPlace)
-    writeFileAtomically((d / "grasp.csv").string(), graspCsv(sim));
+    writeFileAtomically((d / "grasp.csv").string(), streamed(&graspCsv));
 }
 
 }  // namespace rheo

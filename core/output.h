@@ -1,6 +1,7 @@
 #pragma once
 // The result files a run writes (the CLI's and the GUI's export share them): timeseries.csv,
 // forces.csv, shapes.csv and summary.json. Every write is atomic.
+#include "core/scenario.h"
 #include "core/simulation.h"
 
 #include <string>
@@ -12,8 +13,9 @@ struct RunInfo {
   double wallSeconds = 0.0;  // s, wall time of the run
 };
 
-std::string timeseriesCsv(const Simulation& sim);
-std::string forcesCsv(const Simulation& sim);
+/// The CSV text; with a sink it is handed to the sink in pieces instead and the result is empty.
+std::string timeseriesCsv(const Simulation& sim, const TextSink* sink = nullptr);
+std::string forcesCsv(const Simulation& sim, const TextSink* sink = nullptr);
 std::string shapesCsv(const Simulation& sim);
 std::string summaryJson(const Simulation& sim, const RunInfo& info);
 /// Writes the four files into dir (created if missing). Throws std::runtime_error.

@@ -1127,7 +1127,12 @@ void saveScenario(const Scenario& scenario, const std::string& path) {
       path, scenarioDocument(scenario, meshFile).dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
-void writeFileAtomically(const std::string& requestedPath, const std::string& text) {
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  writeFileAtomically(path, [&text](const TextSink& write) { write(text); });
+}
+
+void writeFileAtomically(const std::string& requestedPath,
+                         const std::function<void(const TextSink&)>& produce) {
   // Saving through a symbolic link replaces the file it points to, not the link.
   std::string path = requestedPath;
   std::error_code linkError;
@@ -1142,8 +1147,10 @@ void writeFileAtomically(const std::string& requestedPath, const std::string& te
                              ": cannot create a temporary file next to it: " + std::strerror(errno));
 
   bool open = true;
+  bool abandoned = false;
   auto abandon = [&](const std::string& what) {
     const int error = errno;
+    abandoned = true;
     if (open) ::close(fd);
     ::unlink(temporary.c_str());
     throw std::runtime_error("cannot save " + path + ": " + what + ": " + std::strerror(error));
@@ -1155,14 +1162,25 @@ void writeFileAtomically(const std::string& requestedPath, const std::string& te
   const mode_t mode = ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : newFileMode();
   if (::fchmod(fd, mode) != 0) abandon("cannot set the permissions of " + temporary);
 
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      abandon("cannot write " + temporary);
+  const TextSink write = [&](std::string_view text) {
+    std::size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        abandon("cannot write " + temporary);
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
+  };
+  try {
+    produce(write);
+  } catch (...) {
+    if (!abandoned) {  // the producer failed: nothing of it may replace the file
+      ::close(fd);
+      ::unlink(temporary.c_str());
+    }
+    throw;
   }
   // The data must be on disk before the rename makes it the file: otherwise a crash could leave
   // an empty file under the old name.

@@ -7,8 +7,10 @@
 #include "core/planner.h"
 #include "core/shape.h"
 
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rheo {
@@ -155,5 +157,9 @@ void saveScenario(const Scenario& scenario, const std::string& path);
 
 /// Writes text to path atomically: the old file stays intact if anything fails. Throws std::runtime_error.
 void writeFileAtomically(const std::string& path, const std::string& text);
+/// The same for text made in pieces: produce(write) calls write(piece) for each piece, in order, so that
+/// a large file need not be held in memory at once.
+using TextSink = std::function<void(std::string_view)>;
+void writeFileAtomically(const std::string& path, const std::function<void(const TextSink&)>& produce);
 
 }  // namespace rheo

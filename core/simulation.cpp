@@ -1,7 +1,7 @@
 #include "core/simulation.h"
 
-#include "core/boundary_distance.h"
 #include "core/coupled_dynamics.h"
+#include "core/shaping_recorder.h"
 #include "core/stiff_integrator.h"
 
 #include <algorithm>
@@ -78,47 +78,23 @@ private:
   long sampleIndex = 0;
   long frameIndex = 0;
   std::atomic<bool> stopRequested{false};
-  std::unique_ptr<BoundaryDistance> boundaryDistance;
   double objectSize = 0.0;  // m, largest extent of the initial mesh
   double t_ = 0.0;          // s, the last sample time (the integrator's steps run ahead of it)
 
-  // Samples and frames come from the last step's polynomial (Taylor coefficients of the whole state,
-  // taken once per step), evaluated by Horner: far cheaper than CVodeGetDky at every sample. Its
-  // components are ordered so that the ones a sample reads come first (sampleRows of them: the
-  // boundary positions and what the contact forces need); a frame evaluates all of them.
+  // The samples are recorded step by step: the sample times a step covers are collected while the
+  // integrator is at that step, and recorded from its polynomial before the next step (or when
+  // advanceTo returns). The recorder forms its per-step polynomials once for all of them.
+  std::unique_ptr<ShapingRecorder> recorder;
   StiffIntegrator::LocalPolynomial polynomial;
-  bool polynomialCurrent = false;      // polynomial belongs to the integrator's last step
-  int sampleRows = 0;                  // polynomial rows a sample evaluates (a prefix)
-  std::vector<int> heldVelocityRow;    // per contact: polynomial row of its node's x velocity
-  std::vector<int> rowOf;              // per state component: its polynomial row
-  Eigen::VectorXd rowValues;           // the polynomial's rows at the sample (the first sampleRows, or all)
-  Eigen::VectorXd frameState;          // scratch: the whole state at a frame
-  std::vector<Vec2> heldAcceleration;  // m/s^2, per contact, at the sample
-  std::vector<Vec2> boundary;          // m, scratch
-  std::vector<Vec2> frameTips;         // m, per contact: its node at the last frame (NaN before)
-  std::vector<Vec2> frameAngles;       // rad, per contact: the arm's angles there
+  bool polynomialCurrent = false;                         // polynomial belongs to the integrator's last step
+  std::vector<ShapingRecorder::SampleTime> pendingTimes;  // in the last step, not recorded yet
 
-  // The pose (centroid and the rotation of the best rigid fit of rest to current positions) needs
-  // the sums x_c, y_c, sum a.(y - c), sum a x (y - c), a = rest - rest centroid: linear in the
-  // positions, so their polynomials are formed once per step.
-  std::vector<Vec2> restOffsets;   // m, per node: a - (sum of a) / N, so that the sums need not subtract c
-  Eigen::MatrixXd posePolynomial;  // per sum, Taylor coefficients about tn
-  // The held nodes' accelerations (for the contact forces): the derivative of their velocity rows,
-  // x and y per contact, formed once per step (cheaper than LocalPolynomial::rate at every sample).
-  Eigen::MatrixXd accelerationPolynomial;
-  Eigen::VectorXd sampleAccelerations;  // m/s^2, x y per contact, scratch
-  template <class Position>
-  std::array<double, 4> poseSumsOf(const Position& position) const;  // position(n): node n, m
-  std::array<double, 4> poseSums(const double* positions) const;
-  std::array<double, 4> poseSumsFromPolynomial(int power) const;
-
-  /// The polynomial's first `rows` rows at t (s).
-  void evaluatePolynomial(double t, int rows, Eigen::VectorXd& values) const;
-  void setUpSampling();
-  bool recordAt(double t, bool frameToo);
-  /// values: the state's components in the polynomial's row order (all of them for a frame).
-  void record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose, bool frameToo);
+  /// Adds sample time t (and a frame) to the integrator's last step; false when its polynomial is missing.
+  bool queueSample(double t, bool frameToo);
+  /// Records the pending sample times.
+  void recordPending();
   bool checkState();
+  RunStatus advanceSteps(double t);  // advanceTo() but for the recording's last samples
 };
 
 ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc) {
@@ -254,163 +230,36 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   integrator = std::make_unique<StiffIntegrator>(
       dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
       [dyn](double, const double* y, SparseMatrix& J) { return dyn->jacobian(y, J); }, options);
-  boundaryDistance = std::make_unique<BoundaryDistance>(desiredPolygon_);
-
-  setUpSampling();
+  // The whole run's samples and frames at once (capped for very long runs): growing them by doubling
+  // copies and re-faults megabytes, and page faults are slow on virtual machines.
+  const auto expected = [&is](double period) {
+    return static_cast<size_t>(std::min(1e6, std::ceil(is.tEnd / period) + 2.0));
+  };
+  recording_.samples.reserve(expected(is.samplePeriod));
+  recording_.frames.reserve(expected(is.framePeriod));
+  recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
+                                               scenario_.plant.nodeMass, recording_);
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
   const Eigen::VectorXd rest = dynamics->restState();
   Eigen::VectorXd ydot(dynamics->size());
   dynamics->rhs(rest.data(), ydot.data());
-  for (const Contact& c : contacts_)
-    heldAcceleration.push_back(ydot.segment<2>(dynamics->velocityOffset() + 2 * c.node));
-  rowValues.resize(rest.size());
-  for (size_t r = 0; r < polynomial.components.size(); ++r)
-    rowValues[static_cast<Eigen::Index>(r)] = rest[polynomial.components[r]];
-  record(0.0, rowValues, poseSums(rest.data()), true);
+  recorder->recordRest(rest, ydot);
 }
 
-void ShapingEngine::setUpSampling() {
-  const int N = mesh_.nodeCount();
-  const int size = dynamics->size();
-  std::vector<bool> perSample(static_cast<size_t>(size), false);
-  for (int b : mesh_.boundary) perSample[2 * b] = perSample[2 * b + 1] = true;
-  for (int i : dynamics->heldInternalForceInputs()) perSample[i] = true;
-  std::vector<int>& components = polynomial.components;
-  components.clear();
-  for (int pass = 0; pass < 2; ++pass)
-    for (int i = 0; i < size; ++i)
-      if (perSample[i] == (pass == 0)) components.push_back(i);
-  sampleRows = static_cast<int>(std::count(perSample.begin(), perSample.end(), true));
-  rowOf.assign(static_cast<size_t>(size), 0);
-  for (size_t r = 0; r < components.size(); ++r) rowOf[components[r]] = static_cast<int>(r);
-  // Readers take a node's y component from the row after its x (CoupledDynamics::heldInternalForce,
-  // the accelerations below): both are always in the same pass, so they are.
-  for (int i = 0; i < 4 * N; i += 2)
-    if (rowOf[i + 1] != rowOf[i] + 1) throw std::logic_error("sampling rows: y does not follow x");
-  for (const Contact& c : contacts_) heldVelocityRow.push_back(rowOf[2 * N + 2 * c.node]);
-
-  Vec2 c0 = Vec2::Zero(), sumA = Vec2::Zero();
-  for (const Vec2& p : mesh_.nodes) c0 += p;
-  c0 /= N;
-  for (const Vec2& p : mesh_.nodes) sumA += p - c0;  // zero but for rounding
-  // sum a.(y_n - c) = sum (a - A/N).y_n; sum a x (y_n - c) = sum (a - A/N) x y_n.
-  restOffsets.clear();
-  for (const Vec2& p : mesh_.nodes) restOffsets.push_back(p - c0 - sumA / N);
-}
-
-template <class Position>
-std::array<double, 4> ShapingEngine::poseSumsOf(const Position& position) const {
-  std::array<double, 4> sums{};
-  for (size_t n = 0; n < restOffsets.size(); ++n) {
-    const Vec2 p = position(static_cast<int>(n));
-    const Vec2& a = restOffsets[n];
-    sums[0] += p.x();
-    sums[1] += p.y();
-    sums[2] += a.dot(p);
-    sums[3] += a.x() * p.y() - a.y() * p.x();
-  }
-  sums[0] /= static_cast<double>(restOffsets.size());
-  sums[1] /= static_cast<double>(restOffsets.size());
-  return sums;
-}
-
-std::array<double, 4> ShapingEngine::poseSums(const double* positions) const {
-  return poseSumsOf([positions](int n) { return Vec2(positions[2 * n], positions[2 * n + 1]); });
-}
-
-std::array<double, 4> ShapingEngine::poseSumsFromPolynomial(int power) const {
-  const double* column = polynomial.c.data() + static_cast<Eigen::Index>(power) * polynomial.c.rows();
-  return poseSumsOf([this, column](int n) { return Eigen::Map<const Vec2>(column + rowOf[2 * n]).eval(); });
-}
-
-void ShapingEngine::evaluatePolynomial(double t, int rows, Eigen::VectorXd& values) const {
-  values.resize(polynomial.c.rows());
-  polynomial.values(t, rows, values.data());
-}
-
-bool ShapingEngine::recordAt(double t, bool frameToo) {
+bool ShapingEngine::queueSample(double t, bool frameToo) {
   if (!polynomialCurrent) {
-    polynomialCurrent = integrator->localPolynomial(polynomial);
-    if (!polynomialCurrent) return false;
-    const Eigen::Index powers = polynomial.c.cols();
-    posePolynomial.resize(4, powers);
-    for (Eigen::Index k = 0; k < powers; ++k) {
-      const std::array<double, 4> sums = poseSumsFromPolynomial(static_cast<int>(k));
-      for (int j = 0; j < 4; ++j) posePolynomial(j, k) = sums[static_cast<size_t>(j)];
-    }
-    const Eigen::Index contacts = static_cast<Eigen::Index>(contacts_.size());
-    accelerationPolynomial.setZero(2 * contacts, std::max<Eigen::Index>(powers - 1, 1));
-    for (Eigen::Index c = 0; c < contacts; ++c)
-      for (Eigen::Index k = 1; k < powers; ++k)
-        for (int axis = 0; axis < 2; ++axis)
-          accelerationPolynomial(2 * c + axis, k - 1) =
-              static_cast<double>(k) * polynomial.c(heldVelocityRow[static_cast<size_t>(c)] + axis, k);
+    if (polynomial.components.empty()) polynomial.components = recorder->components();
+    if (!integrator->localPolynomial(polynomial)) return false;
+    polynomialCurrent = true;
   }
-  // A frame draws tensions: the whole state.
-  evaluatePolynomial(t, frameToo ? static_cast<int>(polynomial.components.size()) : sampleRows, rowValues);
-  const double dt = t - polynomial.tn;
-  sampleAccelerations.resize(accelerationPolynomial.rows());
-  evaluateTaylor(accelerationPolynomial, static_cast<int>(accelerationPolynomial.rows()), dt,
-                 sampleAccelerations.data());
-  for (size_t c = 0; c < contacts_.size(); ++c)
-    heldAcceleration[c] = sampleAccelerations.segment<2>(2 * static_cast<Eigen::Index>(c));
-  std::array<double, 4> pose{};
-  evaluateTaylor(posePolynomial, 4, dt, pose.data());
-  record(t, rowValues, pose, frameToo);
+  pendingTimes.push_back({t, frameToo});
   return true;
 }
 
-void ShapingEngine::record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose,
-                           bool frameToo) {
-  const double* v = values.data();
-  auto position = [this, v](int node) { return Vec2(v[rowOf[2 * node]], v[rowOf[2 * node + 1]]); };
-  const int N = mesh_.nodeCount();
-  Sample s;
-  s.t = t;
-  // Contact force = m pdd - F_int, pdd from the integrator's polynomial: the arms need not be
-  // evaluated at every sample.
-  double sq = 0.0;
-  s.contactForce.reserve(contacts_.size());
-  for (size_t c = 0; c < contacts_.size(); ++c) {
-    const int node = contacts_[c].node;
-    sq += (position(node) - contacts_[c].target).squaredNorm();
-    s.contactForce.push_back(scenario_.plant.nodeMass * heldAcceleration[c] -
-                             dynamics->heldInternalForce(v, rowOf.data(), static_cast<int>(c)));
-  }
-  s.rmsError = contacts_.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts_.size()));
-  boundary.clear();
-  for (int b : mesh_.boundary) boundary.push_back(position(b));
-  s.area = polygonArea(boundary);
-  s.areaError = std::abs(s.area - desiredArea_);
-  s.boundaryError = boundaryDistance->meanDistance(boundary);
-  // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
-  s.pose = Eigen::Vector3d(pose[0], pose[1], std::atan2(pose[3], pose[2]));
-  recording_.samples.push_back(std::move(s));
-
-  if (!frameToo) return;
-  const Eigen::VectorXd& y = frameState;
-  frameState.resize(values.size());
-  for (size_t r = 0; r < polynomial.components.size(); ++r)
-    frameState[polynomial.components[r]] = v[static_cast<Eigen::Index>(r)];
-  Frame f;
-  f.t = t;
-  f.armAngles.reserve(2 * contacts_.size());
-  f.nodes.assign(y.data(), y.data() + 2 * N);
-  const std::vector<double> T = dynamics->tensions(y.data());
-  f.tension.assign(T.begin(), T.end());
-  frameTips.resize(contacts_.size(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
-  frameAngles.resize(contacts_.size());
-  for (size_t k = 0; k < contacts_.size(); ++k) {
-    const Vec2 tip = y.segment<2>(2 * contacts_[k].node);
-    if (tip != frameTips[k]) {  // a settled node stays bit for bit where it is: its angles too
-      const auto q = dynamics->model().arms[k].inverseKinematics(tip);
-      frameTips[k] = tip;
-      frameAngles[k] = q ? *q : Vec2::Zero();  // an arm that lost its node has already stopped the run
-    }
-    f.armAngles.push_back(static_cast<float>(frameAngles[k].x()));
-    f.armAngles.push_back(static_cast<float>(frameAngles[k].y()));
-  }
-  recording_.frames.push_back(std::move(f));
+void ShapingEngine::recordPending() {
+  if (pendingTimes.empty()) return;
+  recorder->recordStep(polynomial, pendingTimes);
+  pendingTimes.clear();
 }
 
 bool ShapingEngine::checkState() {
@@ -433,6 +282,12 @@ bool ShapingEngine::checkState() {
 }
 
 RunStatus ShapingEngine::advanceTo(double tRequested) {
+  const RunStatus status = advanceSteps(tRequested);
+  recordPending();  // the recording is complete whenever advanceTo returns, also on failure
+  return status;
+}
+
+RunStatus ShapingEngine::advanceSteps(double tRequested) {
   if (status_ == RunStatus::Error || status_ == RunStatus::Diverged || status_ == RunStatus::Finished)
     return status_;
   const IntegratorSpec& is = scenario_.integrator;
@@ -445,6 +300,7 @@ RunStatus ShapingEngine::advanceTo(double tRequested) {
     const double tSample = std::min(nextSample, is.tEnd);
     // Step until the last step covers the sample time; every step's state is checked.
     while (integrator->time() < tSample) {
+      recordPending();
       polynomialCurrent = false;
       if (!integrator->step(is.tEnd)) {
         const int arm = dynamics->lastFailedContact();
@@ -466,7 +322,7 @@ RunStatus ShapingEngine::advanceTo(double tRequested) {
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
     const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod;
     if (frame) ++frameIndex;
-    if (!recordAt(t_, frame)) {
+    if (!queueSample(t_, frame)) {
       status_ = RunStatus::Diverged;
       message_ = "the integrator could not interpolate its last step at t = " + fmt(t_, 6) + " s";
       return status_;
@@ -511,8 +367,8 @@ Snapshot ShapingEngine::snapshot() const {
   // The steps run ahead of the last sample: the state there from the last step's polynomial when the
   // last sample took it, else from the integrator.
   if (polynomialCurrent) {
-    Eigen::VectorXd values;
-    evaluatePolynomial(t_, static_cast<int>(polynomial.components.size()), values);
+    Eigen::VectorXd values(polynomial.c.rows());
+    polynomial.values(t_, static_cast<int>(values.size()), values.data());
     for (size_t r = 0; r < polynomial.components.size(); ++r)
       y[polynomial.components[r]] = values[static_cast<Eigen::Index>(r)];
   } else if (integrator->steps() > 0) {

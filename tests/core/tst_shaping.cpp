@@ -168,6 +168,44 @@ private slots:
     for (size_t e = 0; e < snap.tension.size(); ++e)
       QCOMPARE(frame.tension[e], static_cast<float>(snap.tension[e]));
   }
+  void slicedRunRecordsWhatOneRunRecords() {
+    // The recording is made on a background thread from each step's polynomial, while the integrator
+    // goes on. Advancing in the GUI's short slices (which end inside steps) must give, bit for bit,
+    // what one call gives, and every slice must return with its samples recorded.
+    const Scenario scenario = bundled("paper-set1-square-n24.json");
+    const double tEnd = 3.0;
+    Simulation whole(scenario);
+    QCOMPARE(status(whole.advanceTo(tEnd)), QString("ready"));
+    Simulation sliced(scenario);
+    double t = 0.0;
+    for (int k = 0; t < tEnd; ++k) {
+      t = std::min(tEnd, t + (k % 3 == 0 ? 1.0 / 60.0 : 0.0037 * (k % 7)));
+      sliced.advanceTo(t);
+      QCOMPARE(sliced.recording().samples.back().t, sliced.time());
+      QVERIFY(sliced.time() <= t + 1e-12 && sliced.time() > t - scenario.integrator.samplePeriod);
+    }
+    const Recording& a = whole.recording();
+    const Recording& b = sliced.recording();
+    QCOMPARE(b.samples.size(), a.samples.size());
+    QCOMPARE(b.frames.size(), a.frames.size());
+    for (size_t i = 0; i < a.samples.size(); ++i) {
+      const Sample& x = a.samples[i];
+      const Sample& y = b.samples[i];
+      QCOMPARE(y.t, x.t);
+      QCOMPARE(y.rmsError, x.rmsError);
+      QCOMPARE(y.area, x.area);
+      QCOMPARE(y.boundaryError, x.boundaryError);
+      QVERIFY(y.pose == x.pose);
+      QCOMPARE(y.contactForce.size(), x.contactForce.size());
+      for (size_t c = 0; c < x.contactForce.size(); ++c) QVERIFY(y.contactForce[c] == x.contactForce[c]);
+    }
+    for (size_t i = 0; i < a.frames.size(); ++i) {
+      QCOMPARE(b.frames[i].t, a.frames[i].t);
+      QVERIFY(b.frames[i].nodes == a.frames[i].nodes);
+      QVERIFY(b.frames[i].tension == a.frames[i].tension);
+      QVERIFY(b.frames[i].armAngles == a.frames[i].armAngles);
+    }
+  }
 };
 
 QTEST_APPLESS_MAIN(TestShaping)

@@ -1,0 +1,85 @@
+#pragma once
+// The samples and frames of a shaping run, from the integrator's polynomial of each step.
+//
+// A sample is the RMS error at the actuation points, the area and boundary error of the boundary
+// polygon, the contact forces and the object's pose; a frame adds every node, every tension and the arm
+// angles. They come from the step's polynomial (Taylor coefficients of the whole state, taken once per
+// step), evaluated by Horner: far cheaper than CVodeGetDky at every sample. Its components are ordered
+// so that the ones a sample reads come first (the boundary positions and what the contact forces need);
+// a frame evaluates all of them.
+#include "core/recording.h"
+#include "core/simulation.h"
+#include "core/stiff_integrator.h"
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace rheo {
+
+class BoundaryDistance;
+class CoupledDynamics;
+
+class ShapingRecorder {
+public:
+  using Vec2 = Eigen::Vector2d;
+  struct SampleTime {
+    double t;    // s
+    bool frame;  // a frame too
+  };
+
+  /// Everything referred to must outlive the recorder; samples and frames are appended to `out`.
+  ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts, const CoupledDynamics& dynamics,
+                  const std::vector<Vec2>& desiredPolygon, double desiredArea, double nodeMass,
+                  Recording& out);
+  ~ShapingRecorder();
+  ShapingRecorder(const ShapingRecorder&) = delete;
+  ShapingRecorder& operator=(const ShapingRecorder&) = delete;
+
+  /// The state components of a step's polynomial, in row order (LocalPolynomial::components).
+  const std::vector<int>& components() const { return components_; }
+  /// The sample and frame at t = 0, before any step: the rest state y and its rate ydot.
+  void recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot);
+  /// The samples (and frames) at `times`, all within the step whose polynomial p is.
+  void recordStep(const StiffIntegrator::LocalPolynomial& p, const std::vector<SampleTime>& times);
+
+private:
+  template <class Position>
+  std::array<double, 4> poseSumsOf(const Position& position) const;  // position(n): node n, m
+  /// values: the state's components in row order (all of them for a frame, else the first sampleRows_).
+  void record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose, bool frame);
+
+  const Mesh& mesh_;
+  const std::vector<Contact>& contacts_;
+  const CoupledDynamics& dynamics_;
+  double desiredArea_;
+  double nodeMass_;  // kg, the plant's
+  Recording& out_;
+  std::unique_ptr<BoundaryDistance> boundaryDistance_;
+
+  std::vector<int> components_;
+  int sampleRows_ = 0;                // polynomial rows a sample evaluates (a prefix)
+  std::vector<int> rowOf_;            // per state component: its polynomial row
+  std::vector<int> heldVelocityRow_;  // per contact: polynomial row of its node's x velocity
+
+  // The pose (centroid and the rotation of the best rigid fit of rest to current positions) needs
+  // the sums x_c, y_c, sum a.(y - c), sum a x (y - c), a = rest - rest centroid: linear in the
+  // positions, so their polynomials are formed once per step.
+  std::vector<Vec2> restOffsets_;   // m, per node: a - (sum of a) / N, so that the sums need not subtract c
+  Eigen::MatrixXd posePolynomial_;  // per sum, Taylor coefficients about tn
+  // The held nodes' accelerations (for the contact forces): the derivative of their velocity rows,
+  // x and y per contact, formed once per step (cheaper than LocalPolynomial::rate at every sample).
+  Eigen::MatrixXd accelerationPolynomial_;
+
+  // Scratch.
+  Eigen::VectorXd rowValues_;            // the polynomial's rows at the sample
+  Eigen::VectorXd sampleAccelerations_;  // m/s^2, x y per contact
+  std::vector<Vec2> heldAcceleration_;   // m/s^2, per contact, at the sample
+  std::vector<Vec2> boundary_;           // m
+  Eigen::VectorXd frameState_;           // the whole state at a frame
+  std::vector<Vec2> frameTips_;          // m, per contact: its node at the last frame (NaN before)
+  std::vector<Vec2> frameAngles_;        // rad, per contact: the arm's angles there
+};
+
+}  // namespace rheo
