@@ -37,7 +37,9 @@ foreach(target fuzz_scenario fuzz_mesh fuzz_shape)
 endforeach()
 
 # Turns the bundled scenarios into seeds for fuzz_mesh and fuzz_shape (run.sh calls it). A plain
-# program: it links the uninstrumented engine.
+# program, but on the instrumented engine (the sanitizer runtime has the coverage hooks), so that the
+# engine is compiled once here, not twice.
 add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE rheoshape_core)
+target_link_libraries(make_seeds PRIVATE rheoshape_core_fuzz)
+target_link_options(make_seeds PRIVATE ${RHEO_SANITIZERS})
 rheoshape_warnings(make_seeds)

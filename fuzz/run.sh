@@ -31,7 +31,9 @@ regressions="$here/regressions"
 
 # --- Build ----------------------------------------------------------------------------------------------
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  # Line tables are all a sanitizer's stack trace needs; full debug information took longer to build.
   cmake -S "$source_dir" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
     -DRHEOSHAPE_FUZZ=ON -DRHEOSHAPE_GUI=OFF -DRHEOSHAPE_TESTS=OFF -DRHEOSHAPE_BENCH=OFF || exit 2
 fi
 cmake --build "$build" -j"$jobs" --target "${targets[@]}" make_seeds || exit 2
