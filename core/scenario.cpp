@@ -1152,6 +1152,7 @@ void writeFileAtomically(const std::string& requestedPath,
     const int error = errno;
     abandoned = true;
     if (open) ::close(fd);
+    open = false;
     ::unlink(temporary.c_str());
     throw std::runtime_error("cannot save " + path + ": " + what + ": " + std::strerror(error));
   };
@@ -1162,19 +1163,21 @@ void writeFileAtomically(const std::string& requestedPath,
   const mode_t mode = ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : newFileMode();
   if (::fchmod(fd, mode) != 0) abandon("cannot set the permissions of " + temporary);
 
-  const TextSink write = [&](std::string_view text) {
-    std::size_t written = 0;
-    while (written < text.size()) {
-      const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        abandon("cannot write " + temporary);
-      }
-      written += static_cast<std::size_t>(n);
-    }
-  };
   try {
+    const TextSink write = [&](std::string_view text) {
+      if (abandoned) throw std::runtime_error("cannot save " + path + ": an earlier write failed");
+      std::size_t written = 0;
+      while (written < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+        if (n < 0) {
+          if (errno == EINTR) continue;
+          abandon("cannot write " + temporary);
+        }
+        written += static_cast<std::size_t>(n);
+      }
+    };
     produce(write);
+    if (abandoned) throw std::runtime_error("cannot save " + path + ": a write failed");  // and was caught
   } catch (...) {
     if (!abandoned) {  // the producer failed: nothing of it may replace the file
       ::close(fd);

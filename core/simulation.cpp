@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -235,8 +234,10 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   const auto expected = [&is](double period) {
     return static_cast<size_t>(std::min(1e6, std::ceil(is.tEnd / period) + 2.0));
   };
-  recording_.samples.reserve(expected(is.samplePeriod));
-  recording_.frames.reserve(expected(is.framePeriod));
+  if (mode == SetupMode::Run) {  // a preview is never advanced
+    recording_.samples.reserve(expected(is.samplePeriod));
+    recording_.frames.reserve(expected(is.framePeriod));
+  }
   recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
                                                scenario_.plant.nodeMass, recording_);
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
@@ -258,8 +259,11 @@ bool ShapingEngine::queueSample(double t, bool frameToo) {
 
 void ShapingEngine::recordPending() {
   if (pendingTimes.empty()) return;
-  recorder->recordStep(polynomial, pendingTimes);
-  pendingTimes.clear();
+  std::vector<ShapingRecorder::SampleTime> times;
+  times.swap(pendingTimes);  // recorded once, even if recording throws
+  recorder->recordStep(polynomial, times);
+  times.clear();
+  pendingTimes.swap(times);  // keeps the capacity
 }
 
 bool ShapingEngine::checkState() {

@@ -6,6 +6,7 @@
 
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -319,6 +320,33 @@ private slots:
     QVERIFY((sc.handCentre(5.5) - Vec2(0.05, 0.1)).norm() < 1e-15);
     QVERIFY((sc.handCentre(3.0) - g.pickPosition).norm() == 0.0);
     QVERIFY((sc.handCentre(9.0) - g.placePosition).norm() < 1e-15);
+  }
+
+  // The dough's reduced Newton solve changes the round-off, not the run: shape control off (the case with
+  // the most steps and error-test failures) with it and with KLU on the whole system (RHEOSHAPE_FULL_NEWTON).
+  void reducedAndFullNewtonGiveTheSameRun() {
+    const Scenario s = paperSet2(false);
+    const double t = 3.0;  // through the grasp, the lift and into the carry
+    PickAndPlaceEngine reduced(s, SetupMode::Run);
+    reduced.advanceTo(t);
+    qputenv("RHEOSHAPE_FULL_NEWTON", "1");
+    PickAndPlaceEngine full(s, SetupMode::Run);
+    qunsetenv("RHEOSHAPE_FULL_NEWTON");
+    full.advanceTo(t);
+    QCOMPARE(toString(reduced.status()), toString(full.status()));
+    const auto& a = reduced.recording().samples;
+    const auto& b = full.recording().samples;
+    QCOMPARE(a.size(), b.size());
+    QVERIFY(a.back().t >= t - 1e-9);
+    double worst = 0.0;
+    for (size_t k = 0; k < a.size(); ++k)
+      worst = std::max({worst, std::abs(a[k].rmsError - b[k].rmsError),
+                        std::abs(a[k].boundaryError - b[k].boundaryError)});
+    QVERIFY2(worst < 1e-7, qPrintable(QString("RMS or boundary error differ by %1 m").arg(worst)));
+    const auto na = reduced.snapshot().nodes, nb = full.snapshot().nodes;
+    double node = 0.0;
+    for (size_t k = 0; k < na.size(); ++k) node = std::max(node, (na[k] - nb[k]).norm());
+    QVERIFY2(node < 1e-7, qPrintable(QString("nodes differ by %1 m").arg(node)));
   }
 
   void badGripperSetupNamesTheField() {

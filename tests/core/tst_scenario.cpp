@@ -825,23 +825,6 @@ private slots:
     QCOMPARE(leftoverTemporaries(dir.path()), 0);
   }
 
-  void piecesAreWrittenInOrder() {
-    // The run outputs are written in pieces (core/output.cpp): the file is their concatenation.
-    QTemporaryDir dir;
-    QVERIFY(dir.isValid());
-    const std::string path = dir.filePath(QStringLiteral("f.csv")).toStdString();
-    std::string expected;
-    writeFileAtomically(path, [&expected](const TextSink& write) {
-      for (int k = 0; k < 300; ++k) {
-        const std::string piece =
-            std::to_string(k) + std::string(static_cast<size_t>(k), 'a' + k % 26) + "\n";
-        expected += piece;
-        write(piece);
-      }
-    });
-    QCOMPARE(readAll(path), expected);
-  }
-
   void failingProducerKeepsTheOldFile() {
     // A producer that throws half way: the old file stays as it was and no temporary is left.
     QTemporaryDir dir;

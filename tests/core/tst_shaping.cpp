@@ -169,8 +169,8 @@ private slots:
       QCOMPARE(frame.tension[e], static_cast<float>(snap.tension[e]));
   }
   void slicedRunRecordsWhatOneRunRecords() {
-    // The recording is made on a background thread from each step's polynomial, while the integrator
-    // goes on. Advancing in the GUI's short slices (which end inside steps) must give, bit for bit,
+    // The samples are recorded step by step, from each step's polynomial, once the step is done or the
+    // call returns. Advancing in the GUI's short slices (which end inside steps) must give, bit for bit,
     // what one call gives, and every slice must return with its samples recorded.
     const Scenario scenario = bundled("paper-set1-square-n24.json");
     const double tEnd = 3.0;
