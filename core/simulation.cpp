@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace rheo {
 
@@ -259,11 +260,9 @@ bool ShapingEngine::queueSample(double t, bool frameToo) {
 
 void ShapingEngine::recordPending() {
   if (pendingTimes.empty()) return;
-  std::vector<ShapingRecorder::SampleTime> times;
-  times.swap(pendingTimes);  // recorded once, even if recording throws
+  const std::vector<ShapingRecorder::SampleTime> times =
+      std::exchange(pendingTimes, {});  // once, even if it throws
   recorder->recordStep(polynomial, times);
-  times.clear();
-  pendingTimes.swap(times);  // keeps the capacity
 }
 
 bool ShapingEngine::checkState() {
