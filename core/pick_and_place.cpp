@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -181,7 +180,7 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
   options.absTol = Eigen::VectorXd::Constant(dough_->dynamics->size(), is.absTolPosition);
   // The dough has the mechanical structure the reduced Newton solve needs (the fingers' loads do not
   // enter the Jacobian): 2N unknowns instead of 4N + NE.
-  if (std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) options.secondOrderSize = 2 * mesh_.nodeCount();
+  options.secondOrderSize = 2 * mesh_.nodeCount();
   Dough* dough = dough_.get();
   const double nodeMass = scenario_.plant.nodeMass;
   dough_->integrator = std::make_unique<StiffIntegrator>(

@@ -221,8 +221,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   StiffIntegrator::Options options;
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
-  // The reduced Newton solve (2N unknowns) unless RHEOSHAPE_FULL_NEWTON is set (KLU on all 4N + NE).
-  if (std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) options.secondOrderSize = 2 * mesh_.nodeCount();
+  options.secondOrderSize = 2 * mesh_.nodeCount();  // the reduced Newton solve: 2N unknowns
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
   options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount())
       .setConstant(is.absTolPosition / 1.0);
@@ -241,6 +240,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   }
   recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
                                                scenario_.plant.nodeMass, recording_);
+  polynomial.components = recorder->components();
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
   const Eigen::VectorXd rest = dynamics->restState();
   Eigen::VectorXd ydot(dynamics->size());
@@ -250,7 +250,6 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
 
 bool ShapingEngine::queueSample(double t, bool frameToo) {
   if (!polynomialCurrent) {
-    if (polynomial.components.empty()) polynomial.components = recorder->components();
     if (!integrator->localPolynomial(polynomial)) return false;
     polynomialCurrent = true;
   }

@@ -131,7 +131,7 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   if (im.jacobian(t0, y0.data(), im.J) != 0) throw std::runtime_error("the initial state is not admissible");
   im.J.makeCompressed();
   im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
-  if (options.secondOrderSize > 0) {
+  if (options.secondOrderSize > 0 && std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) {
     im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize);
     im.LS = SUNLinSolNewEmpty(im.ctx);
     im.LS->content = &im;

@@ -33,7 +33,8 @@ public:
     int maxOrder = 5;        // BDF order limit (1..5)
     /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending
     /// on internal states only through itself; the Newton systems are then reduced to n unknowns
-    /// (core/reduced_newton_solver.h). 0: KLU on the whole system.
+    /// (core/reduced_newton_solver.h). 0, or the environment variable RHEOSHAPE_FULL_NEWTON set (for
+    /// comparisons): KLU on the whole system.
     int secondOrderSize = 0;
   };
 
