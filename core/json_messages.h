@@ -1,5 +1,10 @@
 #pragma once
 // Shared by the scenario and mesh readers.
+#include "core/scenario.h"  // ScenarioError
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
 #include <string>
 
 namespace rheo {
@@ -13,6 +18,43 @@ inline std::string cleanJsonParserMessage(const char* what) {
   for (char& c : text)
     if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) c = '?';
   return text;
+}
+
+/// A user's string, quoted and escaped to ASCII, cut short so a pasted novel cannot flood a message.
+inline std::string quoteText(const std::string& text) {
+  using Json = nlohmann::ordered_json;
+  constexpr std::size_t kMax = 60;
+  const bool cut = text.size() > kMax;
+  // Cutting may split a UTF-8 sequence: the replace handler turns a partial one into U+FFFD.
+  return Json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', true, Json::error_handler_t::replace) +
+         (cut ? "..." : "");
+}
+
+/// What a JSON value is, for "expected X, got Y". Containers are never dumped: they may be huge or deep.
+inline std::string describe(const nlohmann::ordered_json& v) {
+  using Json = nlohmann::ordered_json;
+  switch (v.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::boolean: return v.get<bool>() ? "true" : "false";
+    case Json::value_t::string: return "the string " + quoteText(v.get<std::string>());
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float: return v.dump();
+    case Json::value_t::array:
+      return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
+    case Json::value_t::object: return "an object";
+    default: return "a value of type " + std::string(v.type_name());
+  }
+}
+
+/// Refuses the document: path names the field ("arms[2].base"), message says what is wrong.
+[[noreturn]] inline void fail(const std::string& path, const std::string& message) {
+  throw ScenarioError(path, message);
+}
+
+/// The path of an array's element: "nodes[3]".
+inline std::string element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
 }
 
 }  // namespace rheo

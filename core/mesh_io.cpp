@@ -28,23 +28,7 @@ using Json = nlohmann::ordered_json;
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr std::size_t kMaxMeshNodes = 200000;
-constexpr int kMaxNesting = 16;  // levels of arrays and objects
-
-[[noreturn]] void fail(const std::string& path, const std::string& message) {
-  throw ScenarioError(path, message);
-}
-
-std::string element(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
-
-// Containers are never dumped into a message: they may be huge.
-std::string describe(const Json& v) {
-  if (v.is_array()) return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
-  if (v.is_object()) return "an object";
-  if (v.is_string()) return "a string";
-  return v.dump();
-}
+constexpr int kMaxMeshNesting = 16;  // levels of arrays and objects
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -109,8 +93,8 @@ Mesh parseMeshJson(const std::string& jsonText) {
     doc = Json::parse(jsonText, [](int depth, nlohmann::json::parse_event_t event, Json&) {
       if ((event == nlohmann::json::parse_event_t::object_start ||
            event == nlohmann::json::parse_event_t::array_start) &&
-          depth >= kMaxNesting)
-        fail("", "nested deeper than " + std::to_string(kMaxNesting) + " levels");
+          depth >= kMaxMeshNesting)
+        fail("", "nested deeper than " + std::to_string(kMaxMeshNesting) + " levels");
       return true;
     });
   } catch (const nlohmann::json::parse_error& e) {

@@ -3,6 +3,7 @@
 #include "core/pick_and_place.h"
 
 #include "core/coupled_dynamics.h"
+#include "core/format_number.h"
 #include "core/gripper_geometry.h"
 #include "core/gripper_path.h"
 #include "core/stiff_integrator.h"
@@ -21,13 +22,6 @@ constexpr int kLineSearchIterations = 40;  // bisection of a finger's slide moti
 constexpr double kTouching = 1e-7;         // m, a finger this close to the dough presses on it
 constexpr double kHoldingMargin = 1.02;    // the shape servo keeps the pad load this far above slipping
 constexpr double kPatchWidth = 2e-5;       // m, edges this much farther than the deepest are in the patch too
-
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 Vec2 perp(const Vec2& v) { return Vec2(-v.y(), v.x()); }
 
@@ -146,7 +140,7 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
         fingerBoundaryContact(restBoundary_, finger.centre, g.fingertipRadius, kQueryMargin);
     if ((c.found && c.separation <= 0.0) || insidePolygon(restBoundary_, finger.centre))
       problem("gripper.open_radius_m", "the open fingers overlap the object (finger " + std::to_string(f) +
-                                           " at " + fmt(g.openRadius) + " m from its centre)");
+                                           " at " + formatNumber(g.openRadius, 4) + " m from its centre)");
     double best = -2.0;
     for (int b : mesh_.boundary) {
       const double cosine = (mesh_.nodes[b] - restCentroid_).normalized().dot(finger.axis);
@@ -414,9 +408,9 @@ void PickAndPlaceEngine::computeForces(double t, double h) {
       inPlane.setZero();
       if (droppedFinger_ < 0) {
         droppedFinger_ = static_cast<int>(f);
-        message_ = "the object slipped out of the grip at t = " + fmt(t, 6) + " s: finger " +
-                   std::to_string(f) + " carries " + fmt(weight) +
-                   " N of weight with mu N = " + fmt(capacity) + " N";
+        message_ = "the object slipped out of the grip at t = " + formatNumber(t, 6) + " s: finger " +
+                   std::to_string(f) + " carries " + formatNumber(weight, 4) +
+                   " N of weight with mu N = " + formatNumber(capacity, 4) + " N";
       }
     } else {
       const double available = std::sqrt(capacity * capacity - weight * weight);
@@ -495,7 +489,7 @@ bool PickAndPlaceEngine::macroStep(double h) {
   computeForces(t1, h);
   if (!dough_->integrator->advanceTo(t1)) {
     status_ = RunStatus::Diverged;
-    message_ = "the integrator failed at t = " + fmt(t_, 6) + " s: " + dough_->integrator->error();
+    message_ = "the integrator failed at t = " + formatNumber(t_, 6) + " s: " + dough_->integrator->error();
     return false;
   }
   t_ = t1;
@@ -516,7 +510,7 @@ bool PickAndPlaceEngine::checkState() {
   const Eigen::VectorXd& y = dough_->integrator->state();
   if (!y.allFinite()) {
     status_ = RunStatus::Diverged;
-    message_ = "the state became non-finite at t = " + fmt(t_, 6) + " s";
+    message_ = "the state became non-finite at t = " + formatNumber(t_, 6) + " s";
     return false;
   }
   const Vec2 hand = dough_->schedule->handCentre(t_);
@@ -525,8 +519,8 @@ bool PickAndPlaceEngine::checkState() {
     const double moved = (y.segment<2>(2 * n) - (mesh_.nodes[n] + hand - restCentroid_)).norm();
     if (moved > 10.0 * objectSize_) {
       status_ = RunStatus::Diverged;
-      message_ = "the object exploded at t = " + fmt(t_, 6) + " s: node " + std::to_string(n) + " moved " +
-                 fmt(moved) + " m";
+      message_ = "the object exploded at t = " + formatNumber(t_, 6) + " s: node " + std::to_string(n) +
+                 " moved " + formatNumber(moved, 4) + " m";
       return false;
     }
   }
@@ -652,8 +646,10 @@ double minimumHoldingGripForce(const Scenario& scenario, double lo, double hi, d
       throw std::runtime_error(engine.message());
     return true;
   };
-  if (!holds(hi)) throw std::runtime_error("the grip force " + fmt(hi) + " N does not hold the object");
-  if (holds(lo)) throw std::runtime_error("the grip force " + fmt(lo) + " N already holds the object");
+  if (!holds(hi))
+    throw std::runtime_error("the grip force " + formatNumber(hi, 4) + " N does not hold the object");
+  if (holds(lo))
+    throw std::runtime_error("the grip force " + formatNumber(lo, 4) + " N already holds the object");
   while (hi - lo >= tolerance) {
     const double mid = 0.5 * (lo + hi);
     (holds(mid) ? hi : lo) = mid;

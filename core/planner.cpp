@@ -8,6 +8,8 @@
 // (bounds), so it can neither wander into another basin nor past a corner it did not start at.
 #include "core/planner.h"
 
+#include "core/format_number.h"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -20,17 +22,6 @@
 
 namespace rheo {
 namespace {
-
-double wrapUnit(double sigma) {
-  const double w = sigma - std::floor(sigma);
-  return w >= 1.0 ? 0.0 : w;
-}
-
-std::string formatNumber(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 /// One contact's term of eq. 15 and its derivative (eq. 17) along the curve.
 struct ContactTerm {

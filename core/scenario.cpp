@@ -50,46 +50,15 @@ constexpr double kMinSamplePeriod = 1e-5;       // s
 constexpr double kMaxSamples = 1e7;             // time-series rows per run
 constexpr double kMaxFrameNodePositions = 2e8;  // frames x nodes (16 bytes each: 3.2 GB)
 constexpr int kMaxSeedSamples = 100000;
-constexpr std::size_t kMaxNesting = 64;  // levels of arrays and objects
+constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 
 // ---------------------------------------------------------------------------------------------
 // Text for messages
 
 std::string numberText(double x) { return Json(x).dump(); }
 
-// A user's string, quoted and escaped to ASCII, cut short so a pasted novel cannot flood a message.
-std::string quoteText(const std::string& text) {
-  constexpr std::size_t kMax = 60;
-  const bool cut = text.size() > kMax;
-  // Cutting may split a UTF-8 sequence: the replace handler turns a partial one into U+FFFD.
-  return Json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', true, Json::error_handler_t::replace) +
-         (cut ? "..." : "");
-}
-
-// What a JSON value is, for "expected X, got Y". Containers are never dumped: they may be huge or deep.
-std::string describe(const Json& v) {
-  switch (v.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return v.get<bool>() ? "true" : "false";
-    case Json::value_t::string: return "the string " + quoteText(v.get<std::string>());
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float: return v.dump();
-    case Json::value_t::array: return "an array";
-    case Json::value_t::object: return "an object";
-    default: return "a value of type " + std::string(v.type_name());
-  }
-}
-
 std::string child(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-std::string element(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& message) {
-  throw ScenarioError(path, message);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -148,8 +117,8 @@ public:
       case Event::object_start:
       case Event::array_start:
         // A scenario is 4 levels deep; refusing absurd nesting early keeps a hostile file cheap.
-        if (frames_.size() >= kMaxNesting)
-          fail(path(), "nested deeper than " + std::to_string(kMaxNesting) + " levels");
+        if (frames_.size() >= kMaxScenarioNesting)
+          fail(path(), "nested deeper than " + std::to_string(kMaxScenarioNesting) + " levels");
         frames_.emplace_back();
         frames_.back().isObject = (event == Event::object_start);
         break;

@@ -2,6 +2,8 @@
 // derives from point() and tangent() alone (arc length, area, centroid, self-intersection). Units: metres.
 #include "core/shape.h"
 
+#include "core/format_number.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,15 +15,16 @@
 #include <utility>
 
 namespace rheo {
-namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 double wrapUnit(double sigma) {
   const double w = sigma - std::floor(sigma);
   return w >= 1.0 ? 0.0 : w;  // -1e-18 - floor(-1e-18) rounds to 1.0
 }
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 /// (cos 2 pi sigma, sin 2 pi sigma) with the quarter turns taken exactly: near the axes the small
 /// component keeps its full relative accuracy (cos(2 pi * 0.25) is 0, not 6e-17), which the
@@ -440,11 +443,6 @@ private:
 
 // ---------------------------------------------------------------------------------------------
 // Validation of a ShapeSpec: every message starts with the parameter's name.
-std::string formatNumber(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 std::string formatPoint(const Vec2& p) {
   std::ostringstream out;
   out << '(' << p.x() << ", " << p.y() << ')';

@@ -42,6 +42,9 @@ ShapeSpec paperSquare(double a = 0.05);
 ShapeSpec paperEllipse(double a = 0.05, double b = 0.032);
 ShapeSpec paperCircle(double radius = 0.04);
 
+/// sigma taken modulo 1, into [0, 1).
+double wrapUnit(double sigma);
+
 /// A closed curve. Implementations are immutable and cheap to evaluate.
 class ClosedCurve {
 public:

@@ -1,6 +1,7 @@
 #include "core/simulation.h"
 
 #include "core/coupled_dynamics.h"
+#include "core/format_number.h"
 #include "core/shaping_recorder.h"
 #include "core/stiff_integrator.h"
 
@@ -29,15 +30,8 @@ namespace {
 
 constexpr int kDesiredPolygonPoints = 4096;  // chord error < 2e-8 m on the paper's shapes
 
-std::string fmt(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
 std::string armName(int c, const Contact& contact) {
-  return "arm " + std::to_string(c) + " (contact at " + fmt(contact.angleDeg, 4) + " deg)";
+  return "arm " + std::to_string(c) + " (contact at " + formatNumber(contact.angleDeg, 4) + " deg)";
 }
 
 }  // namespace
@@ -183,8 +177,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
     if (!qInitial)
       throw ScenarioError("actuators", armName(static_cast<int>(c), contact) +
                                            " cannot reach its attachment point: " +
-                                           fmt((contact.initial - contact.base).norm()) +
-                                           " m from its base, reach " + fmt(arm->reach()) + " m");
+                                           formatNumber((contact.initial - contact.base).norm(), 4) +
+                                           " m from its base, reach " + formatNumber(arm->reach(), 4) + " m");
     if (arm->manipulability(*qInitial) < 1e-3)
       throw ScenarioError("actuators",
                           armName(static_cast<int>(c), contact) + " is singular at its attachment point");
@@ -192,9 +186,10 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
     contact.reachable = qTarget && arm->manipulability(*qTarget) >= 1e-3;
     if (!contact.reachable && mode == SetupMode::Run)
       throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
-                                           fmt(contact.target.x()) + ", " + fmt(contact.target.y()) +
-                                           ") m: " + fmt((contact.target - contact.base).norm()) +
-                                           " m from its base, reach " + fmt(arm->reach()) + " m" +
+                                           formatNumber(contact.target.x(), 4) + ", " +
+                                           formatNumber(contact.target.y(), 4) +
+                                           ") m: " + formatNumber((contact.target - contact.base).norm(), 4) +
+                                           " m from its base, reach " + formatNumber(arm->reach(), 4) + " m" +
                                            (qTarget ? " (singular there)" : ""));
     model.arms.push_back(*arm);
     HeldNode h;
@@ -268,15 +263,15 @@ bool ShapingEngine::checkState() {
   const Eigen::VectorXd& y = integrator->state();
   if (!y.allFinite()) {
     status_ = RunStatus::Diverged;
-    message_ = "the state became non-finite at t = " + fmt(integrator->time(), 6) + " s";
+    message_ = "the state became non-finite at t = " + formatNumber(integrator->time(), 6) + " s";
     return false;
   }
   for (int n = 0; n < mesh_.nodeCount(); ++n) {
     const double moved = (y.segment<2>(2 * n) - mesh_.nodes[n]).norm();
     if (moved > 10.0 * objectSize) {
       status_ = RunStatus::Diverged;
-      message_ = "the object exploded at t = " + fmt(integrator->time(), 6) + " s: node " +
-                 std::to_string(n) + " moved " + fmt(moved) + " m";
+      message_ = "the object exploded at t = " + formatNumber(integrator->time(), 6) + " s: node " +
+                 std::to_string(n) + " moved " + formatNumber(moved, 4) + " m";
       return false;
     }
   }
@@ -306,7 +301,7 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
       polynomialCurrent = false;
       if (!integrator->step(is.tEnd)) {
         const int arm = dynamics->lastFailedContact();
-        const std::string when = fmt(integrator->time(), 6);
+        const std::string when = formatNumber(integrator->time(), 6);
         if (arm >= 0 && integrator->error().find("recoverable") != std::string::npos) {
           status_ = RunStatus::Error;
           message_ = armName(arm, contacts_[arm]) + " could not follow its node at t = " + when +
@@ -326,7 +321,7 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
     if (frame) ++frameIndex;
     if (!queueSample(t_, frame)) {
       status_ = RunStatus::Diverged;
-      message_ = "the integrator could not interpolate its last step at t = " + fmt(t_, 6) + " s";
+      message_ = "the integrator could not interpolate its last step at t = " + formatNumber(t_, 6) + " s";
       return status_;
     }
   }
