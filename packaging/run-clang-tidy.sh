@@ -7,7 +7,13 @@
 #   packaging/run-clang-tidy.sh BUILD_DIR [FILE.cpp...]
 #
 # BUILD_DIR must have compile_commands.json (the top-level CMakeLists.txt turns it on). Without FILEs, every
-# core/*.cpp is checked. JOBS (default 2) files are checked at a time; CLANG_TIDY picks the binary.
+# core/*.cpp is checked. CLANG_TIDY picks the binary.
+#
+# The files are checked in JOBS (default 2) batches at a time, each batch one translation unit that includes
+# its files (a unity build): clang-tidy's matchers walk the whole AST, Eigen's and the standard library's
+# included, so one file at a time spent most of its time on the same headers again (177 s for core/ against
+# about 60 s). Findings still name the file and line they are in. This needs file-local names (anonymous
+# namespaces) to be distinct across core/*.cpp: a clash shows as a redefinition error here.
 set -u
 
 if [ $# -lt 1 ]; then
@@ -57,24 +63,49 @@ fi
 logs=$(mktemp -d /tmp/rheoshape-clang-tidy.XXXXXX)
 trap 'rm -rf "$logs"' EXIT
 
-echo "$("$clang_tidy" --version | grep -m1 -i version) on ${#files[@]} files, $jobs at a time"
-# --warnings-as-errors makes clang-tidy's exit status report any finding; each file's output goes to its
-# own log so that parallel runs do not interleave.
-# shellcheck disable=SC2016  # the script in single quotes is expanded by the inner sh
-printf '%s\n' "${files[@]}" | xargs -P "$jobs" -I{} sh -c '
-  log="$1/$(basename "$2").log"
-  if "$3" -p "$4" --quiet --warnings-as-errors="*" "$2" >"$log" 2>&1; then
-    echo "  clean: $2"
-  else
-    echo "  FINDINGS: $2"
-    : >"$log.failed"
-  fi' sh "$logs" {} "$clang_tidy" "$build"
+# Every core file has the same flags: the first file's command, compiling a batch instead.
+first=$(realpath "${files[0]}")
+command=$(grep -B1 -F "\"file\": \"$first\"" "$build/compile_commands.json" | sed -n 's/^ *"command": "\(.*\)",$/\1/p' |
+  sed -E 's/ -o [^ ]+ -c [^ ]+$//')
+if [ -z "$command" ]; then
+  echo "error: no compile command for $first in $build/compile_commands.json" >&2
+  exit 2
+fi
+batches=$jobs
+[ "${#files[@]}" -lt "$batches" ] && batches=${#files[@]}
+{
+  echo "["
+  for ((b = 0; b < batches; ++b)); do
+    unit="$logs/batch$b.cpp"
+    for ((k = b; k < ${#files[@]}; k += batches)); do
+      echo "#include \"$(realpath "${files[k]}")\"  // NOLINT(bugprone-suspicious-include)" >>"$unit"
+    done
+    [ "$b" -gt 0 ] && echo ","
+    echo "{\"directory\": \"$logs\", \"command\": \"$command -c $unit\", \"file\": \"$unit\"}"
+  done
+  echo "]"
+} >"$logs/compile_commands.json"
 
-failed_files=$(find "$logs" -name '*.failed' | wc -l)
+echo "$("$clang_tidy" --version | grep -m1 -i version) on ${#files[@]} files in $batches batches"
+# --warnings-as-errors makes clang-tidy's exit status report any finding; each batch's output goes to its
+# own log so that parallel runs do not interleave. The config is the source tree's (the batches are not in
+# it), and the header filter lets the batches' .cpp files count as well as core/*.h.
+# shellcheck disable=SC2016  # the script in single quotes is expanded by the inner sh
+for ((b = 0; b < batches; ++b)); do echo "$logs/batch$b.cpp"; done | xargs -P "$jobs" -I{} sh -c '
+  log="$1/$(basename "$2").log"
+  if "$3" -p "$1" --config-file="$4/.clang-tidy" --header-filter="/core/[^/]*\.(h|cpp)$" --quiet \
+    --warnings-as-errors="*" "$2" >"$log" 2>&1; then
+    echo "  clean: $(grep -c . "$2") files: $(sed -E "s|.*/core/([^\"]*)\".*|\1|" "$2" | tr "\n" " ")"
+  else
+    echo "  FINDINGS in: $(sed -E "s|.*/core/([^\"]*)\".*|\1|" "$2" | tr "\n" " ")"
+    : >"$log.failed"
+  fi' sh "$logs" {} "$clang_tidy" "$source_dir"
+
+failed_batches=$(find "$logs" -name '*.failed' | wc -l)
 # clang-tidy prints "N warnings generated." even when every one is in a system header and suppressed:
 # show only what is ours.
 cat "$logs"/*.log | grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$' \
   | grep -v -E '^Suppressed [0-9]+ warnings' | grep -v -E '^Use -header-filter=' | sed '/^$/d' || true
 findings=$(cat "$logs"/*.log | grep -E ': (warning|error): ' | sort -u | wc -l)
-echo "clang-tidy: $findings distinct findings in $failed_files of ${#files[@]} files"
-[ "$failed_files" -eq 0 ]
+echo "clang-tidy: $findings distinct findings in $failed_batches of $batches batches (${#files[@]} files)"
+[ "$failed_batches" -eq 0 ]

@@ -269,7 +269,10 @@ private slots:
     Scenario s = paperSet2(false);
     PickAndPlaceEngine probe(s, SetupMode::Run);
     const double formula = formulaGrip(probe);
-    const double found = minimumHoldingGripForce(s, 0.9 * formula, 1.2 * formula, 2e-3);
+    // The bracket is what the claim below allows, with a margin: minimumHoldingGripForce throws when its
+    // lower end already holds or its upper end does not, so a threshold outside it fails too, with
+    // fewer bisection runs than a wide bracket (7 instead of 11; each is a run to the opening).
+    const double found = minimumHoldingGripForce(s, formula - 0.02, formula + 0.03, 2e-3);
     qInfo("smallest grip force that holds: %.5f N; M g / (3 mu) = %.5f N", found, formula);
     // Friction must carry the weight, so nothing below the formula holds; the small in-plane loads of
     // the carry take a little more.
