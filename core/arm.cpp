@@ -17,7 +17,7 @@ namespace {
 // stretched or fully folded arm) are not rejected by one rounding error.
 constexpr double kReachMargin = 1e-12;
 
-void requirePositive(double value, const char* name) {
+void requireArmParameterPositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw std::invalid_argument(std::string("TwoLinkArm: ") + name + " must be finite and positive, got " +
                                 std::to_string(value));
@@ -35,12 +35,12 @@ void requireCentreOfMassOnLink(double lc, double l, const char* name) {
 
 TwoLinkArm::TwoLinkArm(const ArmParameters& params, const Vec2& base, int elbowSign)
     : params_(params), base_(base), elbowSign_(elbowSign) {
-  requirePositive(params.l1, "l1");
-  requirePositive(params.l2, "l2");
-  requirePositive(params.m1, "m1");
-  requirePositive(params.m2, "m2");
-  requirePositive(params.I1, "I1");
-  requirePositive(params.I2, "I2");
+  requireArmParameterPositive(params.l1, "l1");
+  requireArmParameterPositive(params.l2, "l2");
+  requireArmParameterPositive(params.m1, "m1");
+  requireArmParameterPositive(params.m2, "m2");
+  requireArmParameterPositive(params.I1, "I1");
+  requireArmParameterPositive(params.I2, "I2");
   requireCentreOfMassOnLink(params.lc1, params.l1, "lc1");
   requireCentreOfMassOnLink(params.lc2, params.l2, "lc2");
   if (!base.allFinite()) {

@@ -20,6 +20,9 @@ inline std::string cleanJsonParserMessage(const char* what) {
   return text;
 }
 
+// Generic names, so in a namespace of their own: the readers bring them in with using-declarations.
+namespace json_text {
+
 /// A user's string, quoted and escaped to ASCII, cut short so a pasted novel cannot flood a message.
 inline std::string quoteText(const std::string& text) {
   using Json = nlohmann::ordered_json;
@@ -56,5 +59,7 @@ inline std::string describe(const nlohmann::ordered_json& v) {
 inline std::string element(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
 }
+
+}  // namespace json_text
 
 }  // namespace rheo

@@ -23,6 +23,10 @@
 namespace rheo {
 namespace {
 
+using json_text::describe;
+using json_text::element;
+using json_text::fail;
+
 using Json = nlohmann::ordered_json;
 
 // A 200 000-node mesh written by meshToJson is about 25 MB.
@@ -56,7 +60,7 @@ const Json& requireArray(const Json& doc, const char* key) {
   return *it;
 }
 
-std::string readFileLimited(const std::string& path) {
+std::string readMeshFileLimited(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail("file", path + " is a folder, not a mesh file");
   std::ifstream in(path, std::ios::binary);
@@ -178,7 +182,7 @@ Mesh parseMeshJson(const std::string& jsonText) {
   return mesh;
 }
 
-Mesh loadMeshFile(const std::string& path) { return parseMeshJson(readFileLimited(path)); }
+Mesh loadMeshFile(const std::string& path) { return parseMeshJson(readMeshFileLimited(path)); }
 
 std::string meshToJson(const Mesh& mesh) {
   // One node or element a line: pretty-printing every number on its own line would make a

@@ -33,6 +33,11 @@
 namespace rheo {
 namespace {
 
+using json_text::describe;
+using json_text::element;
+using json_text::fail;
+using json_text::quoteText;
+
 // ordered_json keeps the document order: messages name the first offending key as the user wrote
 // it, and written files list the sections in the documented order.
 using Json = nlohmann::ordered_json;

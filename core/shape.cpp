@@ -452,11 +452,11 @@ std::string formatPoint(const Vec2& p) {
 [[noreturn]] void reject(const std::string& name, const std::string& what) {
   throw std::invalid_argument(name + ": " + what);
 }
-void requireFinite(const std::string& name, double v) {
+void requireShapeParameterFinite(const std::string& name, double v) {
   if (!std::isfinite(v)) reject(name, "must be finite, got " + formatNumber(v));
 }
-void requirePositive(const std::string& name, double v) {
-  requireFinite(name, v);
+void requireShapeParameterPositive(const std::string& name, double v) {
+  requireShapeParameterFinite(name, v);
   if (!(v > 0.0)) reject(name, "must be > 0, got " + formatNumber(v));
 }
 
@@ -704,20 +704,20 @@ Vec2 ClosedCurve::centroid() const {
 std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
   std::unique_ptr<ClosedCurve> curve;
   switch (spec.kind) {
-    case ShapeKind::Circle: requirePositive("radius", spec.radius); break;
+    case ShapeKind::Circle: requireShapeParameterPositive("radius", spec.radius); break;
     case ShapeKind::Ellipse:
-      requirePositive("a", spec.a);
-      requirePositive("b", spec.b);
+      requireShapeParameterPositive("a", spec.a);
+      requireShapeParameterPositive("b", spec.b);
       break;
     case ShapeKind::Superellipse:
-      requirePositive("a", spec.a);
-      requirePositive("b", spec.b);
-      requirePositive("exponent", spec.exponent);
+      requireShapeParameterPositive("a", spec.a);
+      requireShapeParameterPositive("b", spec.b);
+      requireShapeParameterPositive("exponent", spec.exponent);
       break;
     case ShapeKind::Star:
-      requirePositive("radius", spec.radius);
+      requireShapeParameterPositive("radius", spec.radius);
       if (spec.lobes < 2) reject("lobes", "must be >= 2, got " + std::to_string(spec.lobes));
-      requireFinite("amplitude", spec.amplitude);
+      requireShapeParameterFinite("amplitude", spec.amplitude);
       if (!(spec.amplitude >= 0.0 && spec.amplitude < 1.0))
         reject("amplitude", "must be in [0, 1), got " + formatNumber(spec.amplitude));
       break;
@@ -735,8 +735,8 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
   }
   if (!std::isfinite(spec.center.x()) || !std::isfinite(spec.center.y()))
     reject("center", "must be finite, got " + formatPoint(spec.center));
-  requireFinite("rotation", spec.rotation);
-  requirePositive("scale", spec.scale);
+  requireShapeParameterFinite("rotation", spec.rotation);
+  requireShapeParameterPositive("scale", spec.scale);
 
   const Pose pose = poseOf(spec);
   switch (spec.kind) {

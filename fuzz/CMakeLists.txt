@@ -23,12 +23,6 @@ endforeach()
 
 set(RHEO_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(rheoshape_core_fuzz STATIC ${rheo_fuzz_core_sources})
-# Compiled as two unity batches, one per core of the CI machine: the engine's files share their heavy
-# headers (Eigen, nlohmann, SUNDIALS), parsed and instantiated once per batch instead of once per file.
-# The ordinary builds compile each file alone, which keeps every file's includes honest.
-list(LENGTH rheo_fuzz_core_sources rheo_core_source_count)
-math(EXPR rheo_core_batch "(${rheo_core_source_count} + 1) / 2")
-set_target_properties(rheoshape_core_fuzz PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${rheo_core_batch})
 target_include_directories(rheoshape_core_fuzz PUBLIC ${rheo_core_includes})
 target_link_libraries(rheoshape_core_fuzz PUBLIC ${rheo_core_libs})
 target_compile_options(rheoshape_core_fuzz PRIVATE -fsanitize=fuzzer-no-link PUBLIC ${RHEO_SANITIZERS})

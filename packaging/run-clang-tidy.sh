@@ -12,8 +12,11 @@
 # The files are checked in JOBS (default 2) batches at a time, each batch one translation unit that includes
 # its files (a unity build): clang-tidy's matchers walk the whole AST, Eigen's and the standard library's
 # included, so one file at a time spent most of its time on the same headers again (177 s for core/ against
-# about 60 s). Findings still name the file and line they are in. This needs file-local names (anonymous
-# namespaces) to be distinct across core/*.cpp: a clash shows as a redefinition error here.
+# 34 s). Findings still name the file and line they are in, and NOLINT comments work as before.
+# - File-local names (anonymous namespaces) must be distinct across core/*.cpp: a clash is a redefinition
+#   error here, and a same-named overload would silently take another file's calls.
+# - Outside its main file clang does not warn about unused file-local functions and variables: the builds,
+#   which compile each file alone with -Wall -Werror, catch those.
 set -u
 
 if [ $# -lt 1 ]; then
@@ -25,6 +28,10 @@ shift
 source_dir=$(cd "$(dirname "$0")/.." && pwd)
 clang_tidy=${CLANG_TIDY:-clang-tidy}
 jobs=${JOBS:-2}
+if ! [[ $jobs =~ ^[1-9][0-9]*$ ]]; then
+  echo "error: JOBS must be a whole number >= 1, got '$jobs'" >&2
+  exit 2
+fi
 
 if ! command -v "$clang_tidy" >/dev/null; then
   echo "error: $clang_tidy not found (apt-get install clang-tidy)" >&2
@@ -37,6 +44,14 @@ fi
 
 if [ $# -gt 0 ]; then
   files=("$@")
+  # The batches are compiled with the core's flags, and only core/ files count in the header filter.
+  for f in "${files[@]}"; do
+    case "$(realpath -m "$f")" in
+      "$source_dir"/core/*.cpp) ;;
+      *) echo "error: $f: only core/*.cpp files are checked" >&2; exit 2 ;;
+    esac
+  done
+  mapfile -t files < <(printf '%s\n' "${files[@]}" | xargs -n1 realpath | sort -u)
 else
   files=("$source_dir"/core/*.cpp)
 fi
@@ -66,7 +81,7 @@ trap 'rm -rf "$logs"' EXIT
 # Every core file has the same flags: the first file's command, compiling a batch instead.
 first=$(realpath "${files[0]}")
 command=$(grep -B1 -F "\"file\": \"$first\"" "$build/compile_commands.json" | sed -n 's/^ *"command": "\(.*\)",$/\1/p' |
-  sed -E 's/ -o [^ ]+ -c [^ ]+$//')
+  head -n 1 | sed -E 's/ -o [^ ]+ -c [^ ]+$//')
 if [ -z "$command" ]; then
   echo "error: no compile command for $first in $build/compile_commands.json" >&2
   exit 2

@@ -269,7 +269,7 @@ private slots:
     Scenario s = paperSet2(false);
     PickAndPlaceEngine probe(s, SetupMode::Run);
     const double formula = formulaGrip(probe);
-    // The bracket is what the claim below allows, with a margin: minimumHoldingGripForce throws when its
+    // The bracket, N, is what the claim below allows, with a margin: minimumHoldingGripForce throws when its
     // lower end already holds or its upper end does not, so a threshold outside it fails too, with
     // fewer bisection runs than a wide bracket (7 instead of 11; each is a run to the opening).
     const double found = minimumHoldingGripForce(s, formula - 0.02, formula + 0.03, 2e-3);
