@@ -45,9 +45,10 @@ fi
 if [ $# -gt 0 ]; then
   files=("$@")
   # The batches are compiled with the core's flags, and only core/ files count in the header filter.
+  core_dir=$(realpath "$source_dir/core")  # physical, as realpath gives the files
   for f in "${files[@]}"; do
     case "$(realpath -m "$f")" in
-      "$source_dir"/core/*.cpp) ;;
+      "$core_dir"/*.cpp) ;;
       *) echo "error: $f: only core/*.cpp files are checked" >&2; exit 2 ;;
     esac
   done
