@@ -1,11 +1,16 @@
 #pragma once
-// Shared by the scenario and mesh readers.
+// Shared by the scenario and mesh readers: their messages, and reading a file with a size limit.
 #include "core/scenario.h"  // ScenarioError
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cstddef>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 namespace rheo {
 
@@ -58,6 +63,28 @@ inline std::string describe(const nlohmann::ordered_json& v) {
 /// The path of an array's element: "nodes[3]".
 inline std::string element(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
+}
+
+/// The file's text, read with a size limit (bytes): at most `limit` + 1 bytes are read, so a huge file or
+/// an endless device is refused without reading it all. `what` names the kind of file in messages
+/// ("mesh"). Refusals name the field "file".
+inline std::string readFileLimited(const std::string& path, std::size_t limit, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail("file", path + " is a folder, not a " + what + " file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
+  std::string text;
+  std::vector<char> buffer(1 << 16);
+  while (in && text.size() <= limit) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > limit)
+    fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) +
+                     " MiB)");
+  if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
+  if (text.empty()) fail("file", path + " is empty");
+  return text;
 }
 
 }  // namespace json_text

@@ -60,23 +60,6 @@ const Json& requireArray(const Json& doc, const char* key) {
   return *it;
 }
 
-std::string readMeshFileLimited(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail("file", path + " is a folder, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
-  std::string text;
-  std::vector<char> buffer(1 << 16);
-  while (in && text.size() <= kMaxMeshBytes) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  if (text.size() > kMaxMeshBytes) fail("file", path + " is too large (a mesh file may have at most 64 MiB)");
-  if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
-  if (text.empty()) fail("file", path + " is empty");
-  return text;
-}
-
 }  // namespace
 
 std::vector<Vec2> Mesh::boundaryPolygon(const std::vector<Vec2>& positions) const {
@@ -182,7 +165,9 @@ Mesh parseMeshJson(const std::string& jsonText) {
   return mesh;
 }
 
-Mesh loadMeshFile(const std::string& path) { return parseMeshJson(readMeshFileLimited(path)); }
+Mesh loadMeshFile(const std::string& path) {
+  return parseMeshJson(json_text::readFileLimited(path, kMaxMeshBytes, "mesh"));
+}
 
 std::string meshToJson(const Mesh& mesh) {
   // One node or element a line: pretty-printing every number on its own line would make a

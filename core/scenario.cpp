@@ -37,6 +37,7 @@ using json_text::describe;
 using json_text::element;
 using json_text::fail;
 using json_text::quoteText;
+using json_text::readFileLimited;
 
 // ordered_json keeps the document order: messages name the first offending key as the user wrote
 // it, and written files list the sections in the documented order.
@@ -850,27 +851,6 @@ std::string resolvePath(const std::string& baseDir, const std::string& file) {
   std::error_code ec;
   const fs::path absolute = fs::absolute(p, ec);
   return (ec ? p : absolute).lexically_normal().string();
-}
-
-// Reads at most `limit` + 1 bytes, so a huge file or an endless device is refused without reading it all.
-std::string readFileLimited(const std::string& path, std::size_t limit, const std::string& what) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) fail("file", path + " is a folder, not a " + what + " file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
-  std::string text;
-  std::vector<char> buffer(1 << 16);
-  while (in && text.size() <= limit) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    text.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  if (text.size() > limit)
-    fail("file", path + " is too large (a " + what + " file may have at most " + std::to_string(limit >> 20) +
-                     " MiB)");
-  if (in.bad()) fail("file", "cannot read " + path + ": " + std::strerror(errno));
-  if (text.empty()) fail("file", path + " is empty");
-  return text;
 }
 
 // The permission bits a newly created file would get (0666 minus the umask), read without
