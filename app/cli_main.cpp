@@ -50,7 +50,7 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   }
   std::unique_ptr<rheo::Simulation> sim;
   try {
-    sim = std::make_unique<rheo::Simulation>(scenario);
+    sim = std::make_unique<rheo::Simulation>(scenario, rheo::SetupMode::Batch);  // no frames: none is written
   } catch (const rheo::ScenarioError& e) {
     std::cerr << path << ": " << e.what() << "\n";
     return kBadInput;

@@ -31,11 +31,13 @@ rheo::MeshSpec discMesh(int nodes) {
   return m;
 }
 
-void wholeRun(benchmark::State& state, const char* file) {
+// The batch path as rheoshape-cli runs it: the samples, no frames (SetupMode::Batch). One Set 1 run
+// records its frames too, as the GUI does (SetupMode::Run).
+void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode) {
   const rheo::Scenario s = bundled(file);
   long steps = 0;
   for (auto _ : state) {
-    rheo::Simulation sim(s);
+    rheo::Simulation sim(s, mode);
     sim.run();
     steps = sim.steps();
     benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
@@ -43,14 +45,19 @@ void wholeRun(benchmark::State& state, const char* file) {
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["sim_s"] = s.integrator.tEnd;
 }
-BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json")
+constexpr rheo::SetupMode kBatch = rheo::SetupMode::Batch;
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json", kBatch)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, set1_square_n36_60s, "paper-set1-square-n36.json")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json")
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_with_frames, "paper-set1-ellipse-n36.json",
+                  rheo::SetupMode::Run)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, task2_square_robust_200s, "paper-task2-square-robust.json")
+BENCHMARK_CAPTURE(wholeRun, set1_square_n36_60s, "paper-set1-square-n36.json", kBatch)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json")
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_robust_200s, "paper-task2-ellipse-robust.json", kBatch)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_square_robust_200s, "paper-task2-square-robust.json", kBatch)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nominal.json", kBatch)
     ->Unit(benchmark::kMillisecond);
 
 // Wall time per simulated second on finer meshes of the paper's disc (Set 1 ellipse, 36 points):
@@ -60,11 +67,10 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
   s.mesh = discMesh(static_cast<int>(state.range(0)));
   s.integrator.tEnd = tEnd;
-  s.integrator.framePeriod = tEnd / 4.0;
   int nodes = 0;
   long steps = 0;
   for (auto _ : state) {
-    rheo::Simulation sim(s);
+    rheo::Simulation sim(s, kBatch);
     nodes = sim.mesh().nodeCount();
     sim.run();
     steps = sim.steps();
@@ -110,14 +116,14 @@ void toleranceAccuracy(benchmark::State& state) {
   rheo::Scenario ref = s;
   ref.integrator.relTol = 1e-10;
   ref.integrator.absTolPosition = 1e-13;
-  rheo::Simulation reference(ref);
+  rheo::Simulation reference(ref, kBatch);
   reference.run();
   double worst = 0.0;
   long steps = 0;
   for (auto _ : state) {
     s.integrator.relTol = relTol;
     s.integrator.absTolPosition = relTol * 1e-3;
-    rheo::Simulation sim(s);
+    rheo::Simulation sim(s, kBatch);
     sim.run();
     steps = sim.steps();
     const auto a = sim.snapshot().nodes, b = reference.snapshot().nodes;

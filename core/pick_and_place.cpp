@@ -93,11 +93,11 @@ struct PickAndPlaceEngine::Dough {
 };
 
 PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
-    : scenario_(sc), dough_(std::make_unique<Dough>()) {
+    : scenario_(sc), recordFrames_(mode != SetupMode::Batch), dough_(std::make_unique<Dough>()) {
   const GripperSpec& g = scenario_.gripper;
   // Run: a work cell that cannot work throws. Preview (editors): it is only marked, so it can be drawn.
   auto problem = [&](const std::string& field, const std::string& text) {
-    if (mode == SetupMode::Run) throw ScenarioError(field, text);
+    if (mode != SetupMode::Preview) throw ScenarioError(field, text);
     if (status_ != RunStatus::Error) status_ = RunStatus::Error, message_ = field + ": " + text;
   };
   std::unique_ptr<ClosedCurve> initial;
@@ -567,7 +567,7 @@ void PickAndPlaceEngine::record(bool frameToo) {
     s.fingers.push_back(f.sample());
   }
   recording_.samples.push_back(std::move(s));
-  if (!frameToo) return;
+  if (!frameToo || !recordFrames_) return;
   Frame fr;
   fr.t = t_;
   fr.nodes.assign(y.data(), y.data() + 2 * N);
@@ -636,7 +636,7 @@ double minimumHoldingGripForce(const Scenario& scenario, double lo, double hi, d
   auto holds = [&scenario](double grip) {
     Scenario s = scenario;
     s.gripper.gripForce = grip;
-    PickAndPlaceEngine engine(s, SetupMode::Run);
+    PickAndPlaceEngine engine(s, SetupMode::Batch);  // only the samples are read
     engine.setStopAtSlip(true);
     // The weight is on the fingertips from lift to the end of lower.
     const RunStatus status = engine.advanceTo(GripperSchedule(s.gripper).start(GripPhase::Open));

@@ -64,7 +64,7 @@ std::array<double, 4> ShapingRecorder::poseSumsOf(const Position& position) cons
   return sums;
 }
 
-void ShapingRecorder::recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot) {
+void ShapingRecorder::recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot, bool frame) {
   heldAcceleration_.clear();
   for (const Contact& c : contacts_)
     heldAcceleration_.push_back(ydot.segment<2>(dynamics_.velocityOffset() + 2 * c.node));
@@ -72,7 +72,7 @@ void ShapingRecorder::recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd
   for (size_t r = 0; r < components_.size(); ++r)
     rowValues_[static_cast<Eigen::Index>(r)] = y[components_[r]];
   const std::array<double, 4> pose = poseSumsOf([&y](int n) { return Vec2(y[2 * n], y[2 * n + 1]); });
-  record(0.0, rowValues_, pose, true);
+  record(0.0, rowValues_, pose, frame);
 }
 
 void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,

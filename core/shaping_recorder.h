@@ -39,8 +39,8 @@ public:
 
   /// The state components of a step's polynomial, in row order (LocalPolynomial::components).
   const std::vector<int>& components() const { return components_; }
-  /// The sample and frame at t = 0, before any step: the rest state y and its rate ydot.
-  void recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot);
+  /// The sample (and frame) at t = 0, before any step: the rest state y and its rate ydot.
+  void recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot, bool frame);
   /// The samples (and frames) at `times`, all within the step whose polynomial p is.
   void recordStep(const StiffIntegrator::LocalPolynomial& p, const std::vector<SampleTime>& times);
 

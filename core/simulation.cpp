@@ -70,6 +70,7 @@ private:
   Recording recording_;
   long sampleIndex = 0;
   long frameIndex = 0;
+  bool recordFrames = true;  // not in SetupMode::Batch
   std::atomic<bool> stopRequested{false};
   double objectSize = 0.0;  // m, largest extent of the initial mesh
   double t_ = 0.0;          // s, the last sample time (the integrator's steps run ahead of it)
@@ -90,7 +91,8 @@ private:
   RunStatus advanceSteps(double t);  // advanceTo() but for the recording's last samples
 };
 
-ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc) {
+ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode)
+    : scenario_(sc), recordFrames(mode != SetupMode::Batch) {
   std::unique_ptr<ClosedCurve> initial;
   try {
     initial = makeCurve(scenario_.initialShape);
@@ -183,7 +185,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
                           armName(static_cast<int>(c), contact) + " is singular at its attachment point");
     const auto qTarget = arm->inverseKinematics(contact.target);
     contact.reachable = qTarget && arm->manipulability(*qTarget) >= 1e-3;
-    if (!contact.reachable && mode == SetupMode::Run)
+    if (!contact.reachable && mode != SetupMode::Preview)
       throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
                                            formatNumber(contact.target.x(), 4) + ", " +
                                            formatNumber(contact.target.y(), 4) +
@@ -228,9 +230,9 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   const auto expected = [&is](double period) {
     return static_cast<size_t>(std::min(1e6, std::ceil(is.tEnd / period) + 2.0));
   };
-  if (mode == SetupMode::Run) {  // a preview is never advanced
+  if (mode != SetupMode::Preview) {  // a preview is never advanced
     recording_.samples.reserve(expected(is.samplePeriod));
-    recording_.frames.reserve(expected(is.framePeriod));
+    if (recordFrames) recording_.frames.reserve(expected(is.framePeriod));
   }
   recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
                                                scenario_.plant.nodeMass, recording_);
@@ -239,7 +241,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode) : scenario_(sc)
   const Eigen::VectorXd rest = dynamics->restState();
   Eigen::VectorXd ydot(dynamics->size());
   dynamics->rhs(rest.data(), ydot.data());
-  recorder->recordRest(rest, ydot);
+  recorder->recordRest(rest, ydot, recordFrames);
 }
 
 bool ShapingEngine::queueSample(double t, bool frameToo) {
@@ -316,7 +318,7 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
     ++sampleIndex;
     t_ = tSample;
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
-    const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod;
+    const bool frame = recordFrames && t_ >= nextFrame - 1e-9 * is.samplePeriod;
     if (frame) ++frameIndex;
     if (!queueSample(t_, frame)) {
       status_ = RunStatus::Diverged;

@@ -38,9 +38,11 @@ struct WorkCellGeometry {
   Vec2 pick = Vec2::Zero(), place = Vec2::Zero();  // m
 };
 
-/// Run: every problem throws. Preview (editors): an unreachable target is only marked
+/// Run: every problem throws. Batch: as Run, but no frames are recorded, for a front end that keeps
+/// only the time series (the command-line runner writes no frames; a Set 1 run spends more on its
+/// 1 201 frames than on its 6 001 samples). Preview (editors): an unreachable target is only marked
 /// (Contact::reachable = false) so it can be drawn, and advanceTo() refuses to run.
-enum class SetupMode { Run, Preview };
+enum class SetupMode { Run, Batch, Preview };
 
 /// The current state in a form for drawing and checking.
 struct Snapshot {

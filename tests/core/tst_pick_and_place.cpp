@@ -299,6 +299,26 @@ private slots:
     QCOMPARE(int(sim.snapshot().fingers.size()), 3);
   }
 
+  void batchRunRecordsTheSamplesOfARunAndNoFrames() {
+    const Scenario s = paperSet2(false);
+    const double t = 1.0;
+    PickAndPlaceEngine run(s, SetupMode::Run);
+    PickAndPlaceEngine batch(s, SetupMode::Batch);
+    run.advanceTo(t);
+    batch.advanceTo(t);
+    QCOMPARE(toString(batch.status()), toString(run.status()));
+    QVERIFY(run.recording().frames.size() > 10);
+    QVERIFY(batch.recording().frames.empty());
+    const auto& a = run.recording().samples;
+    const auto& b = batch.recording().samples;
+    QCOMPARE(b.size(), a.size());
+    QVERIFY(a.back().t >= t - 1e-9);
+    for (size_t k = 0; k < a.size(); ++k) {
+      QCOMPARE(b[k].rmsError, a[k].rmsError);
+      QVERIFY(b[k].contactForce == a[k].contactForce);
+    }
+  }
+
   // The schedule alone: phase boundaries, ramps and the path by arc length through a waypoint.
   void scheduleFollowsThePhasesAndThePath() {
     GripperSpec g;

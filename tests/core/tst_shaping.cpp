@@ -186,25 +186,41 @@ private slots:
     }
     const Recording& a = whole.recording();
     const Recording& b = sliced.recording();
-    QCOMPARE(b.samples.size(), a.samples.size());
+    QVERIFY(sameSamples(a, b));
     QCOMPARE(b.frames.size(), a.frames.size());
-    for (size_t i = 0; i < a.samples.size(); ++i) {
-      const Sample& x = a.samples[i];
-      const Sample& y = b.samples[i];
-      QCOMPARE(y.t, x.t);
-      QCOMPARE(y.rmsError, x.rmsError);
-      QCOMPARE(y.area, x.area);
-      QCOMPARE(y.boundaryError, x.boundaryError);
-      QVERIFY(y.pose == x.pose);
-      QCOMPARE(y.contactForce.size(), x.contactForce.size());
-      for (size_t c = 0; c < x.contactForce.size(); ++c) QVERIFY(y.contactForce[c] == x.contactForce[c]);
-    }
     for (size_t i = 0; i < a.frames.size(); ++i) {
       QCOMPARE(b.frames[i].t, a.frames[i].t);
       QVERIFY(b.frames[i].nodes == a.frames[i].nodes);
       QVERIFY(b.frames[i].tension == a.frames[i].tension);
       QVERIFY(b.frames[i].armAngles == a.frames[i].armAngles);
     }
+  }
+
+  void batchRunRecordsTheSamplesOfARunAndNoFrames() {
+    // The command-line runner's mode: the same steps and, bit for bit, the same samples, without frames.
+    const Scenario scenario = bundled("paper-set1-ellipse-n12.json");
+    Simulation run(scenario, SetupMode::Run);
+    Simulation batch(scenario, SetupMode::Batch);
+    QCOMPARE(status(run.advanceTo(2.0)), QString("ready"));
+    QCOMPARE(status(batch.advanceTo(2.0)), QString("ready"));
+    QCOMPARE(batch.steps(), run.steps());
+    QCOMPARE(run.recording().frames.size(), size_t{41});  // t = 0, 0.05, ..., 2 s
+    QVERIFY(batch.recording().frames.empty());
+    QVERIFY(sameSamples(run.recording(), batch.recording()));
+    QVERIFY(batch.snapshot().nodes == run.snapshot().nodes);
+  }
+
+private:
+  static bool sameSamples(const Recording& a, const Recording& b) {
+    if (a.samples.size() != b.samples.size() || a.samples.empty()) return false;
+    for (size_t i = 0; i < a.samples.size(); ++i) {
+      const Sample& x = a.samples[i];
+      const Sample& y = b.samples[i];
+      if (y.t != x.t || y.rmsError != x.rmsError || y.area != x.area || y.boundaryError != x.boundaryError ||
+          y.pose != x.pose || y.contactForce != x.contactForce)
+        return false;
+    }
+    return true;
   }
 };
 
