@@ -10,7 +10,7 @@
 #include "core/simulation.h"
 #include "core/stiff_integrator.h"
 
-#include <Eigen/SparseLU>
+#include <Eigen/LU>
 #include <QtTest>
 #include <cmath>
 #include <cstdlib>
@@ -178,9 +178,8 @@ private slots:
       for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
       Eigen::VectorXd d = r;
       solver.solve(d.data());
-      // As accurate as a sparse LU of the whole matrix (the robust loop's gains make A ill-conditioned).
-      Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(A.cast<double>());
-      const Eigen::VectorXd reference = lu.solve(r);
+      // As accurate as an LU of the whole matrix (the robust loop's gains make A ill-conditioned).
+      const Eigen::VectorXd reference = Eigen::MatrixXd(A).partialPivLu().solve(r);
       const double residual = (A * d - r).norm() / r.norm();
       const double referenceResidual = (A * reference - r).norm() / r.norm();
       QVERIFY2(residual < std::max(10.0 * referenceResidual, 1e-13),
