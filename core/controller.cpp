@@ -15,15 +15,20 @@ LyapunovBlock solveLyapunovBlock(double kp, double kd, double qPosition, double 
   return P;
 }
 
+double robustCorrectionNorm(const Eigen::Vector2d& w) {
+  constexpr double kSmoothing = 3e-7;  // units of w
+  return std::sqrt(w.squaredNorm() + kSmoothing * kSmoothing);
+}
+
 RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double lambda) {
   RobustCorrection r;
-  const double norm = w.norm();
-  const double denom = rho * norm + lambda;  // >= lambda > 0
+  const double norm = robustCorrectionNorm(w);  // > 0
+  const double denom = rho * norm + lambda;     // >= lambda > 0
   const double g = rho * rho / denom;
   r.dv = -g * w;
-  // d/dw [g(|w|) w] = g I + w (dg/d|w|) w^T / |w|, dg/d|w| = -rho^3 / denom^2.
-  r.dDv_dw = -g * Eigen::Matrix2d::Identity();
-  if (norm > 0.0) r.dDv_dw += (rho * rho * rho / (denom * denom * norm)) * (w * w.transpose());
+  // d/dw [g(n) w] = g I + w (dg/dn) (dn/dw), dg/dn = -rho^3 / denom^2, dn/dw = w^T / n.
+  r.dDv_dw =
+      -g * Eigen::Matrix2d::Identity() + (rho * rho * rho / (denom * denom * norm)) * (w * w.transpose());
   return r;
 }
 

@@ -3,7 +3,6 @@
 #include "core/controller.h"
 #include "core/element.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -23,10 +22,21 @@ int sideOf(const std::array<int, 2>& element, int node) { return element[0] == n
 
 // A smooth |x| >= |x| for the robust bound: a kink in rho is amplified by the boundary layer's high
 // gain rho^2 / lambda into a kink of the held node's acceleration, which stalls the BDF step control.
-constexpr double kRateSmoothing = 1e-6;     // m/s
+// The rate's scale is above the speeds of the final approach (about 1e-6 m/s in Task 2): at 1e-6 m/s
+// the bend sat where the element rates cross zero, and Task 2's robust runs were erratic (see
+// robustCorrectionNorm in core/controller.h).
+constexpr double kRateSmoothing = 1e-5;     // m/s
 constexpr double kStretchSmoothing = 1e-9;  // m
 double smoothAbs(double x, double eps) { return std::sqrt(x * x + eps * eps); }
 double smoothSign(double x, double eps) { return x / std::sqrt(x * x + eps * eps); }
+
+// The smaller eigenvalue of a symmetric 2x2 matrix (its lower triangle), in closed form: the robust
+// bound needs it for every held node in every right-hand side, and Eigen's iterative solver for it
+// (tridiagonalisation, QR sweeps) cost more to run and to compile.
+double smallestEigenvalue(const Mat2& symmetric) {
+  const double mean = 0.5 * (symmetric(0, 0) + symmetric(1, 1));
+  return mean - std::hypot(0.5 * (symmetric(0, 0) - symmetric(1, 1)), symmetric(1, 0));
+}
 
 }  // namespace
 
@@ -85,9 +95,7 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
   //   denominator)
   const RobustSpec& r = m_.robust;
   const double mh = m_.model.nodeMass;
-  const double lambdaMin =
-      Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
-  const double denom = lambdaMin + (1.0 - r.massUncertainty) * mh;
+  const double denom = smallestEigenvalue(lambdaCart) + (1.0 - r.massUncertainty) * mh;
   const double delta2 = r.massUncertainty * mh / denom;
   const double delta1 = delta2 * std::hypot(m_.kp, m_.kd);
   double tensionBound = 0.0;
@@ -103,7 +111,10 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
                     m_.model.elastic() * smoothAbs(sHat, kStretchSmoothing);
   }
   const double delta3 = r.disturbanceFloor + r.tensionUncertainty * tensionBound / denom;
-  const double errorNorm = std::sqrt(e.squaredNorm() + edot.squaredNorm());
+  // |e~| made smooth at 0 too (1e-6 in m and m/s); it raises rho by at most delta1 1e-6 < 1e-3 m/s^2.
+  constexpr double kErrorSmoothing = 1e-6;
+  const double errorNorm =
+      std::sqrt(e.squaredNorm() + edot.squaredNorm() + kErrorSmoothing * kErrorSmoothing);
   return (delta1 * errorNorm + delta3) / (1.0 - delta2);
 }
 
@@ -388,12 +399,11 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       const Vec2 err = p - h.target;
       const double rho = rhoBound(y, static_cast<int>(c), lambdaCart, p, pd);
       const Vec2 w = p12_ * err + p22_ * pd;
-      const double den = rho * w.norm() + m_.robust.lambda;
-      dPdd_dRho = gain * (-w * rho * (rho * w.norm() + 2 * m_.robust.lambda) / (den * den));
+      const double norm = robustCorrectionNorm(w);
+      const double den = rho * norm + m_.robust.lambda;
+      dPdd_dRho = gain * (-w * rho * (rho * norm + 2 * m_.robust.lambda) / (den * den));
       const double mh = m_.model.nodeMass;
-      const double lambdaMin =
-          Eigen::SelfAdjointEigenSolver<Mat2>(lambdaCart, Eigen::EigenvaluesOnly).eigenvalues()(0);
-      const double denom = lambdaMin + (1.0 - m_.robust.massUncertainty) * mh;
+      const double denom = smallestEigenvalue(lambdaCart) + (1.0 - m_.robust.massUncertainty) * mh;
       const double delta2 = m_.robust.massUncertainty * mh / denom;
       rhoScale = m_.robust.tensionUncertainty / denom / (1.0 - delta2);
     }

@@ -70,6 +70,29 @@ private slots:
     qInfo("%s: %ld steps for the first 0.05 s", qPrintable(shape), robust.steps());
     QVERIFY2(robust.steps() < 50000, qPrintable(QString::number(robust.steps())));
   }
+
+  // The final approach, where w, e~ and the element rates pass close to zero again and again. Before their
+  // norms were made smooth there, the ellipse run failed CVODE's error test (t = 15.8 s at rel_tol 3e-6,
+  // 12.5 s at 9e-6) and the square run took 304 000 steps at 9e-6; any round-off change could do the same
+  // at the files' own tolerance. The whole run matters: CVODE's first step depends on the end time.
+  void finalApproachFinishesAtOtherTolerances_data() {
+    QTest::addColumn<QString>("shape");
+    QTest::addColumn<double>("relTol");
+    QTest::newRow("ellipse, rel_tol 3e-6") << "ellipse" << 3e-6;
+    QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6;
+    QTest::newRow("square, rel_tol 9e-6") << "square" << 9e-6;
+  }
+  void finalApproachFinishesAtOtherTolerances() {
+    QFETCH(QString, shape);
+    QFETCH(double, relTol);
+    Scenario s = bundled("paper-task2-" + shape + "-robust.json");
+    s.integrator.relTol = relTol;
+    Simulation robust(s, SetupMode::Batch);
+    QCOMPARE(status(robust.run()), QString("ok"));
+    qInfo("%s at rel_tol %g: %ld steps", qPrintable(shape), relTol, robust.steps());
+    QVERIFY2(robust.steps() < 50000, qPrintable(QString::number(robust.steps())));
+    QVERIFY(robust.recording().samples.back().rmsError < 1e-6);
+  }
 };
 
 QTEST_APPLESS_MAIN(TestRobustness)
