@@ -45,7 +45,7 @@ void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode) {
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["sim_s"] = s.integrator.tEnd;
 }
-constexpr rheo::SetupMode kBatch = rheo::SetupMode::Batch;
+constexpr rheo::SetupMode kBatch = rheo::SetupMode::Batch, kRun = rheo::SetupMode::Run;
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json", kBatch)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_with_frames, "paper-set1-ellipse-n36.json",

@@ -16,20 +16,13 @@ LyapunovBlock solveLyapunovBlock(double kp, double kd, double qPosition, double 
 }
 
 double robustCorrectionNorm(const Eigen::Vector2d& w) {
-  constexpr double kSmoothing = 3e-7;  // units of w
+  constexpr double kSmoothing = 3e-7;  // m, as w
   return std::sqrt(w.squaredNorm() + kSmoothing * kSmoothing);
 }
 
-RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double lambda) {
-  RobustCorrection r;
-  const double norm = robustCorrectionNorm(w);  // > 0
-  const double denom = rho * norm + lambda;     // >= lambda > 0
-  const double g = rho * rho / denom;
-  r.dv = -g * w;
-  // d/dw [g(n) w] = g I + w (dg/dn) (dn/dw), dg/dn = -rho^3 / denom^2, dn/dw = w^T / n.
-  r.dDv_dw =
-      -g * Eigen::Matrix2d::Identity() + (rho * rho * rho / (denom * denom * norm)) * (w * w.transpose());
-  return r;
+Eigen::Vector2d robustCorrection(const Eigen::Vector2d& w, double rho, double lambda) {
+  const double denom = rho * robustCorrectionNorm(w) + lambda;  // >= lambda > 0
+  return -(rho * rho / denom) * w;
 }
 
 Eigen::Vector2d computedTorque(const TwoLinkArm& arm, const Eigen::Vector2d& q, const Eigen::Vector2d& qd,

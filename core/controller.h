@@ -20,19 +20,14 @@ struct LyapunovBlock {
 };
 LyapunovBlock solveLyapunovBlock(double kp, double kd, double qPosition, double qVelocity);
 
-/// The robust correction of eq. 33, dv = -rho^2 w / (rho |w|_s + lambda) with w = B^T P_s e~,
-/// and its derivative with respect to w (for the integrator's Jacobian). Continuous for lambda > 0:
-/// the denominator is never below lambda. |w|_s is robustCorrectionNorm(w), the norm made smooth at 0.
-struct RobustCorrection {
-  Eigen::Vector2d dv = Eigen::Vector2d::Zero();      // m/s^2
-  Eigen::Matrix2d dDv_dw = Eigen::Matrix2d::Zero();  // d dv / d w
-};
-RobustCorrection robustCorrection(const Eigen::Vector2d& w, double rho, double lambda);
-/// sqrt(|w|^2 + eps^2), eps = 3e-7 in the units of w. |w| has a cone at w = 0, and near convergence w
-/// passes close to 0 again and again; the cone's bend, times the loop's gain rho^2 / lambda, is a kink
-/// in the held node's acceleration that made CVODE fail its error test repeatedly (Task 2 robust
-/// runs diverged or took 10^5-10^6 steps at some tolerances). Its effect on dv is that of raising
-/// lambda by at most rho eps, and only while |w| is within a few eps of 0.
+/// The robust correction of eq. 33, dv = -rho^2 w / (rho |w|_s + lambda) (m/s^2) with w = B^T P_s e~ (m).
+/// Continuous for lambda > 0: the denominator is never below lambda. |w|_s is robustCorrectionNorm(w).
+Eigen::Vector2d robustCorrection(const Eigen::Vector2d& w, double rho, double lambda);
+/// |w|_s = sqrt(|w|^2 + eps^2), eps = 3e-7 m: the norm made smooth at 0. With |w| itself, dv is C^1 at
+/// w = 0 but its second derivative jumps there by about 2 rho^3 / lambda^2; near convergence w passes
+/// close to 0 again and again, and those jumps made CVODE's steps erratic (Task 2's robust runs diverged
+/// or took 10^5-10^6 steps at some tolerances). Its effect on dv is that of raising lambda by at most
+/// rho eps, and only while |w| is within a few eps of 0.
 double robustCorrectionNorm(const Eigen::Vector2d& w);
 
 /// The joint torques of the computed-torque law for reference acceleration aRef.

@@ -22,9 +22,9 @@ int sideOf(const std::array<int, 2>& element, int node) { return element[0] == n
 
 // A smooth |x| >= |x| for the robust bound: a kink in rho is amplified by the boundary layer's high
 // gain rho^2 / lambda into a kink of the held node's acceleration, which stalls the BDF step control.
-// The rate's scale is above the speeds of the final approach (about 1e-6 m/s in Task 2): at 1e-6 m/s
-// the bend sat where the element rates cross zero, and Task 2's robust runs were erratic (see
-// robustCorrectionNorm in core/controller.h).
+// The rate's scale is above the speeds of the final approach: at 1e-6 m/s the element rates of Task 2's
+// final approach (about 1e-6 m/s) sat inside the bend each time they crossed zero, and its robust runs
+// were erratic (docs/paper-reproduction.md, Task 2).
 constexpr double kRateSmoothing = 1e-5;     // m/s
 constexpr double kStretchSmoothing = 1e-9;  // m
 double smoothAbs(double x, double eps) { return std::sqrt(x * x + eps * eps); }
@@ -111,7 +111,8 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
                     m_.model.elastic() * smoothAbs(sHat, kStretchSmoothing);
   }
   const double delta3 = r.disturbanceFloor + r.tensionUncertainty * tensionBound / denom;
-  // |e~| made smooth at 0 too (1e-6 in m and m/s); it raises rho by at most delta1 1e-6 < 1e-3 m/s^2.
+  // |e~| made smooth at 0 too (1e-6, in m and m/s): it raises rho by at most delta1 1e-6 / (1 - delta2),
+  // below 4e-4 m/s^2 at kp = 500 1/s^2, kd = 50 1/s and a mass uncertainty of 30 %.
   constexpr double kErrorSmoothing = 1e-6;
   const double errorNorm =
       std::sqrt(e.squaredNorm() + edot.squaredNorm() + kErrorSmoothing * kErrorSmoothing);
@@ -277,7 +278,7 @@ bool CoupledDynamics::heldAcceleration(const double* y, int c, const Vec2& p, co
   if (m_.robust.enabled) {
     const Mat2 lambdaCart = cartesianInertia(*terms);
     const double rho = rhoBound(y, c, lambdaCart, p, pd);
-    dv = robustCorrection(p12_ * err + p22_ * pd, rho, m_.robust.lambda).dv;
+    dv = robustCorrection(p12_ * err + p22_ * pd, rho, m_.robust.lambda);
     aRef += dv;
   }
   // tau = tau0 - J^T F_hat; the plant adds J^T F = J^T (F_hat + mismatch).

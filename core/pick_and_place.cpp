@@ -95,7 +95,8 @@ struct PickAndPlaceEngine::Dough {
 PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
     : scenario_(sc), recordFrames_(mode != SetupMode::Batch), dough_(std::make_unique<Dough>()) {
   const GripperSpec& g = scenario_.gripper;
-  // Run: a work cell that cannot work throws. Preview (editors): it is only marked, so it can be drawn.
+  // Run and Batch: a work cell that cannot work throws. Preview (editors): it is only marked, so it can be
+  // drawn.
   auto problem = [&](const std::string& field, const std::string& text) {
     if (mode != SetupMode::Preview) throw ScenarioError(field, text);
     if (status_ != RunStatus::Error) status_ = RunStatus::Error, message_ = field + ": " + text;
@@ -636,7 +637,7 @@ double minimumHoldingGripForce(const Scenario& scenario, double lo, double hi, d
   auto holds = [&scenario](double grip) {
     Scenario s = scenario;
     s.gripper.gripForce = grip;
-    PickAndPlaceEngine engine(s, SetupMode::Batch);  // only the samples are read
+    PickAndPlaceEngine engine(s, SetupMode::Batch);  // no frames are needed
     engine.setStopAtSlip(true);
     // The weight is on the fingertips from lift to the end of lower.
     const RunStatus status = engine.advanceTo(GripperSchedule(s.gripper).start(GripPhase::Open));

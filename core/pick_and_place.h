@@ -98,7 +98,7 @@ private:
   struct Finger;
   struct Dough;
   Scenario scenario_;
-  bool recordFrames_;  // not in SetupMode::Batch
+  bool recordFrames_ = true;  // not in SetupMode::Batch
   Mesh mesh_;
   std::vector<Contact> contacts_;
   std::vector<Vec2> desiredPolygon_, restBoundary_;

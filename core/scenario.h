@@ -49,7 +49,7 @@ struct RobustSpec {
   bool enabled = false;
   double qPosition = 500.0;         // 1/s^2, Q_s weight on the position error (same scale as Kp)
   double qVelocity = 1.0;           // dimensionless, Q_s weight on the velocity error
-  double lambda = 1e-4;             // m/s^3 (units of rho^2 B^T P e), smoothing of eq. 33, > 0
+  double lambda = 1e-4;             // m^2/s^2 (units of rho |w|), smoothing of eq. 33, > 0
   double massUncertainty = 0.3;     // relative bound on the node mass error, < 1
   double tensionUncertainty = 1.0;  // relative bound on each element's tension error
   double disturbanceFloor = 1.0;    // m/s^2, part of the disturbance bound delta3 that never decays: the

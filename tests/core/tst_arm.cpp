@@ -162,11 +162,11 @@ private slots:
         const double q2 = -kPi + i * (2.0 * kPi / 72);
         const Mat2 M = arm.massMatrix(Vec2(0.4, q2));
         QCOMPARE(M(0, 1), M(1, 0));
-        // The smaller eigenvalue of the symmetric 2x2 matrix, in closed form.
+        QVERIFY2(M(0, 0) > 0.0 && M.determinant() > 0.0, describe(M).constData());  // Sylvester's criterion
+        // For the report: the smaller eigenvalue of the symmetric 2x2 matrix, in closed form.
         const double mean = 0.5 * (M(0, 0) + M(1, 1));
-        const double lowest = mean - std::hypot(0.5 * (M(0, 0) - M(1, 1)), M(0, 1));
-        QVERIFY2(lowest > 0.0, describe(M).constData());
-        smallestEigenvalue = std::min(smallestEigenvalue, lowest);
+        smallestEigenvalue =
+            std::min(smallestEigenvalue, mean - std::hypot(0.5 * (M(0, 0) - M(1, 1)), M(0, 1)));
         // The mass matrix depends on the elbow angle only.
         QVERIFY((arm.massMatrix(Vec2(-1.3, q2)) - M).cwiseAbs().maxCoeff() == 0.0);
       }

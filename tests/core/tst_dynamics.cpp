@@ -172,8 +172,7 @@ private slots:
       QVERIFY(solver.factor(gamma));
       SparseMatrix I(dyn.size(), dyn.size());
       I.setIdentity();
-      SparseMatrix A = I - gamma * *jacobian;
-      A.makeCompressed();
+      const SparseMatrix A = I - gamma * *jacobian;
       Eigen::VectorXd r(dyn.size());
       for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
       Eigen::VectorXd d = r;

@@ -307,7 +307,10 @@ private slots:
     run.advanceTo(t);
     batch.advanceTo(t);
     QCOMPARE(toString(batch.status()), toString(run.status()));
-    QVERIFY(run.recording().frames.size() > 10);
+    QCOMPARE(batch.steps(), run.steps());
+    const auto frames =
+        static_cast<size_t>(std::floor(t / s.integrator.framePeriod + 1e-9)) + 1;  // and t = 0
+    QCOMPARE(run.recording().frames.size(), frames);
     QVERIFY(batch.recording().frames.empty());
     const auto& a = run.recording().samples;
     const auto& b = batch.recording().samples;
@@ -374,12 +377,14 @@ private slots:
 
   void badGripperSetupNamesTheField() {
     Scenario s = paperSet2(false);
-    s.gripper.openRadius = 0.03;  // inside the object
-    try {
-      PickAndPlaceEngine e(s, SetupMode::Run);
-      QFAIL("expected a ScenarioError");
-    } catch (const ScenarioError& e) {
-      QCOMPARE(QString::fromStdString(e.field()), QString("gripper.open_radius_m"));
+    s.gripper.openRadius = 0.03;                                 // inside the object
+    for (SetupMode mode : {SetupMode::Run, SetupMode::Batch}) {  // Batch: the command-line runner
+      try {
+        PickAndPlaceEngine e(s, mode);
+        QFAIL("expected a ScenarioError");
+      } catch (const ScenarioError& e) {
+        QCOMPARE(QString::fromStdString(e.field()), QString("gripper.open_radius_m"));
+      }
     }
     // An editor's preview draws it instead, marked as an error that cannot run.
     PickAndPlaceEngine preview(s, SetupMode::Preview);

@@ -58,7 +58,7 @@ private slots:
 
   // The reaching phase's boundary layer makes modes near the imaginary axis, where BDF of order 3-5
   // is unstable. Without CVODE's stability limit detection the square run took 773 000 steps (two
-  // minutes) for its first 0.05 s on one machine. With it, 3 500 - 12 500 steps: the count moves with
+  // minutes) for its first 0.05 s on one machine. With it, 2 400 - 12 500 steps: the count moves with
   // any round-off change, hence the wide limit.
   void reachingPhaseTakesFewSteps_data() { bothShapes(); }
   void reachingPhaseTakesFewSteps() {
@@ -81,6 +81,8 @@ private slots:
     QTest::newRow("ellipse, rel_tol 3e-6") << "ellipse" << 3e-6;
     QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6;
     QTest::newRow("square, rel_tol 9e-6") << "square" << 9e-6;
+    // 5 669 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
+    QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5;
   }
   void finalApproachFinishesAtOtherTolerances() {
     QFETCH(QString, shape);

@@ -186,7 +186,8 @@ private slots:
     }
     const Recording& a = whole.recording();
     const Recording& b = sliced.recording();
-    QVERIFY(sameSamples(a, b));
+    const QString difference = firstSampleDifference(a, b);
+    QVERIFY2(difference.isEmpty(), qPrintable(difference));
     QCOMPARE(b.frames.size(), a.frames.size());
     for (size_t i = 0; i < a.frames.size(); ++i) {
       QCOMPARE(b.frames[i].t, a.frames[i].t);
@@ -206,21 +207,30 @@ private slots:
     QCOMPARE(batch.steps(), run.steps());
     QCOMPARE(run.recording().frames.size(), size_t{41});  // t = 0, 0.05, ..., 2 s
     QVERIFY(batch.recording().frames.empty());
-    QVERIFY(sameSamples(run.recording(), batch.recording()));
+    QVERIFY(!run.recording().samples.empty());
+    const QString difference = firstSampleDifference(run.recording(), batch.recording());
+    QVERIFY2(difference.isEmpty(), qPrintable(difference));
     QVERIFY(batch.snapshot().nodes == run.snapshot().nodes);
   }
 
 private:
-  static bool sameSamples(const Recording& a, const Recording& b) {
-    if (a.samples.size() != b.samples.size() || a.samples.empty()) return false;
+  // Empty when the two recordings have the same samples, bit for bit; else where they first differ.
+  static QString firstSampleDifference(const Recording& a, const Recording& b) {
+    if (a.samples.size() != b.samples.size())
+      return QString("%1 samples against %2").arg(a.samples.size()).arg(b.samples.size());
     for (size_t i = 0; i < a.samples.size(); ++i) {
       const Sample& x = a.samples[i];
       const Sample& y = b.samples[i];
-      if (y.t != x.t || y.rmsError != x.rmsError || y.area != x.area || y.boundaryError != x.boundaryError ||
-          y.pose != x.pose || y.contactForce != x.contactForce)
-        return false;
+      const char* field = y.t != x.t                           ? "t"
+                          : y.rmsError != x.rmsError           ? "rms error"
+                          : y.area != x.area                   ? "area"
+                          : y.boundaryError != x.boundaryError ? "boundary error"
+                          : y.pose != x.pose                   ? "pose"
+                          : y.contactForce != x.contactForce   ? "contact forces"
+                                                               : nullptr;
+      if (field) return QString("sample %1 (t = %2 s): %3 differs").arg(i).arg(x.t).arg(field);
     }
-    return true;
+    return {};
   }
 };
 
