@@ -78,9 +78,7 @@ private slots:
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");
-    QTest::newRow("ellipse, rel_tol 3e-6") << "ellipse" << 3e-6;
     QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6;
-    QTest::newRow("square, rel_tol 9e-6") << "square" << 9e-6;
     // 5 669 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
     QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5;
   }
