@@ -38,6 +38,17 @@ double smallestEigenvalue(const Mat2& symmetric) {
   return mean - std::hypot(0.5 * (symmetric(0, 0) - symmetric(1, 1)), symmetric(1, 0));
 }
 
+// The mass part of rho's bounds (see rhoBound), shared by the right-hand side and the Jacobian:
+//   denom  = lambda_min(Lambda) + (1 - eps_m) m_hat, kg;  delta2 = eps_m m_hat / denom.
+struct MassBound {
+  double denom;
+  double delta2;
+};
+MassBound massBound(const Mat2& lambdaCart, double modelNodeMass, double massUncertainty) {
+  const double denom = smallestEigenvalue(lambdaCart) + (1.0 - massUncertainty) * modelNodeMass;
+  return {denom, massUncertainty * modelNodeMass / denom};
+}
+
 }  // namespace
 
 CoupledDynamics::CoupledDynamics(DynamicsModel model) : m_(std::move(model)) {
@@ -94,9 +105,7 @@ double CoupledDynamics::rhoBound(const double* y, int c, const Mat2& lambdaCart,
   //   delta3 = |(Lambda + m)^-1 dF_int| <= floor + eps_T sum_e (|a_hat Ldot| + |b_hat s_hat|) / (same
   //   denominator)
   const RobustSpec& r = m_.robust;
-  const double mh = m_.model.nodeMass;
-  const double denom = smallestEigenvalue(lambdaCart) + (1.0 - r.massUncertainty) * mh;
-  const double delta2 = r.massUncertainty * mh / denom;
+  const auto [denom, delta2] = massBound(lambdaCart, m_.model.nodeMass, r.massUncertainty);
   const double delta1 = delta2 * std::hypot(m_.kp, m_.kd);
   double tensionBound = 0.0;
   const double* s = y + 4 * N_;
@@ -403,9 +412,7 @@ int CoupledDynamics::jacobian(const double* y, SparseMatrix& Jout) const {
       const double norm = robustCorrectionNorm(w);
       const double den = rho * norm + m_.robust.lambda;
       dPdd_dRho = gain * (-w * rho * (rho * norm + 2 * m_.robust.lambda) / (den * den));
-      const double mh = m_.model.nodeMass;
-      const double denom = smallestEigenvalue(lambdaCart) + (1.0 - m_.robust.massUncertainty) * mh;
-      const double delta2 = m_.robust.massUncertainty * mh / denom;
+      const auto [denom, delta2] = massBound(lambdaCart, m_.model.nodeMass, m_.robust.massUncertainty);
       rhoScale = m_.robust.tensionUncertainty / denom / (1.0 - delta2);
     }
     for (int el : h.elements) {
