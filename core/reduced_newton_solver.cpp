@@ -136,11 +136,15 @@ bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
   for (std::int64_t p : mustBeZero_)
     if (j_[p] != 0.0) return false;
   hasJacobian_ = true;
+  factored_ = false;
   return true;
 }
 
 bool ReducedNewtonSolver::factor(double gamma) {
   if (!hasJacobian_ || !(gamma > 0.0)) return false;
+  // CVODE also sets up at a fixed age (every 20 steps) when neither J nor gamma changed, as in Set 1's
+  // last 50 s at the step limit: K would be the same, and so would its factors.
+  if (factored_ && gamma == gamma_) return true;
   gamma_ = gamma;
   const double g2 = gamma * gamma;
   std::fill(kx_.begin(), kx_.end(), 0.0);
@@ -160,7 +164,8 @@ bool ReducedNewtonSolver::factor(double gamma) {
       for (int jj = 0; jj < width; ++jj) kx_[kRow[jj]] -= w * msvValue_[s.msvBegin + jj];
     }
   }
-  return factorK();
+  factored_ = factorK();
+  return factored_;
 }
 
 bool ReducedNewtonSolver::factorK() {

@@ -76,6 +76,7 @@ private:
   // Values of the last Jacobian and factorisation.
   std::vector<double> j_;  // J's values
   bool hasJacobian_ = false;
+  bool factored_ = false;  // the factors are those of the last Jacobian at gamma_
   double gamma_ = 0.0;
   double pivotGamma_ = 0.0;       // the gamma of the last factorisation from scratch
   bool partialPivoting_ = false;  // KLU's diagonal preference grew the pivots once: not used again

@@ -157,11 +157,13 @@ private slots:
     std::mt19937 rng(5);
     std::normal_distribution<double> g;
     // 1e-6 and 3e-3 factor from scratch (gamma moved by more than 10x); 5e-3 refactors with the pivot
-    // order of 3e-3; the last two use a second Jacobian at new values, refactored, then from scratch.
+    // order of 3e-3; the next two use a second Jacobian at new values, refactored, then from scratch.
+    // A setup with the same gamma and Jacobian keeps the factors (CVODE's fixed-age setups); the same
+    // gamma with the first Jacobian again must not.
     SparseMatrix J2;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 4).data(), J2), 0);
     const std::pair<double, const SparseMatrix*> setups[] = {
-        {1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}};
+        {1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}, {1e-4, &J2}, {1e-4, &J}};
     const SparseMatrix* last = nullptr;
     for (const auto& [gamma, jacobian] : setups) {
       if (jacobian != last)
