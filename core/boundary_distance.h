@@ -40,16 +40,35 @@ public:
     }
   }
   double meanDistance(const std::vector<Vec2>& points) {
-    if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
+    squared_.resize(points.size());
+    squaredDistances(points, squared_.data(), nullptr);
     double sum = 0.0;
-    for (size_t k = 0; k < points.size(); ++k)
-      sum += std::sqrt(squaredDistance(points[k].x(), points[k].y(), cache_[k]));
+    for (double d2 : squared_) sum += std::sqrt(d2);
     return points.empty() ? 0.0 : sum / static_cast<double>(points.size());
+  }
+
+  /// Point k's squared distance at p (m^2), after a call of squaredDistances() for all of them.
+  double squaredDistance(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
+  /// The squared distance of each point (m^2) and the feature of the polygon closest to it: 3 s for the
+  /// interior of segment s, 3 s + 1 and 3 s + 2 for its start and end. While a point keeps its feature,
+  /// its squared distance is a quadratic function of its position. feature may be nullptr.
+  void squaredDistances(const std::vector<Vec2>& points, double* squared, int* feature) {
+    if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
+    for (size_t k = 0; k < points.size(); ++k) {
+      const double px = points[k].x(), py = points[k].y();
+      squared[k] = squaredDistance(px, py, cache_[k]);
+      if (!feature) continue;
+      const auto i = static_cast<size_t>(cache_[k] + 1);  // segment s is stored at s + 1
+      const double t = ((px - ax_[i]) * abx_[i] + (py - ay_[i]) * aby_[i]) * inverseLengthSquared_[i];
+      feature[k] = 3 * cache_[k] + (t <= 0.0 ? 1 : t >= 1.0 ? 2 : 0);
+    }
   }
 
 private:
   // Squared distances to the segments s and s + 1 (s may be -1 or n), m^2.
-  Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
+  // Inlined by force: gcc 12 stopped inlining it into the recorder once that grew, which cost Set 1 12 M
+  // instructions (callgrind), 7 % of its sampling.
+  [[gnu::always_inline]] Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
     using Map = Eigen::Map<const Eigen::Array2d>;
     const int slot = s + 1;  // segment s is stored at s + 1 (see the constructor)
     const auto i = static_cast<size_t>(slot);
@@ -127,6 +146,7 @@ private:
   std::vector<double> ax_, ay_, abx_, aby_;   // m, segment starts and directions (padded, see above)
   std::vector<double> inverseLengthSquared_;  // 1/m^2
   std::vector<int> cache_;
+  std::vector<double> squared_;  // meanDistance()'s scratch
 };
 
 }  // namespace rheo

@@ -6,21 +6,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
 namespace rheo {
 
+// How far a step's fit may miss the exact contact forces at its check points, N. The forces are smooth
+// over a long step, not polynomial: where the fit passes, it meets them to rounding (2e-15 N at most over
+// the paper's runs). The other fields need no test. Within a step the positions are polynomials of the
+// step's order q <= 5 (CVODE's BDF), so the squared RMS error, the area and the squared distance of a
+// boundary node to its closest segment or vertex of the desired polygon are polynomials of degree
+// 2 q <= 10 in t, which the fit reproduces. A node whose closest feature changes within the step (seen
+// at the 13 points) gets its distance evaluated at every sample instead.
+namespace {
+constexpr double kForceTolerance = 1e-11;  // N
+}  // namespace
+
 ShapingRecorder::ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts,
                                  const CoupledDynamics& dynamics, const std::vector<Vec2>& desiredPolygon,
-                                 double desiredArea, double nodeMass, Recording& out)
+                                 double desiredArea, double nodeMass, double samplePeriod, Recording& out)
     : mesh_(mesh),
       contacts_(contacts),
       dynamics_(dynamics),
       desiredArea_(desiredArea),
       nodeMass_(nodeMass),
+      samplePeriod_(samplePeriod),
       out_(out),
-      boundaryDistance_(std::make_unique<BoundaryDistance>(desiredPolygon)) {
+      boundaryDistance_(std::make_unique<BoundaryDistance>(desiredPolygon)),
+      fitAllowed_(std::getenv("RHEOSHAPE_EXACT_SAMPLES") == nullptr),
+      fitTn_(std::numeric_limits<double>::quiet_NaN()) {
+  forcesBegin_ = kSquaredDistances + static_cast<int>(mesh_.boundary.size());
+  fields_.assign(static_cast<size_t>(forcesBegin_) + 2 * contacts_.size(), 0.0);
+  checkFields_ = fields_;
+  features_.assign(mesh_.boundary.size(), 0);
+  nodeFeatures_ = features_;
   const int N = mesh_.nodeCount();
   const int size = dynamics_.size();
   std::vector<bool> perSample(static_cast<size_t>(size), false);
@@ -72,7 +92,8 @@ void ShapingRecorder::recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd
   for (size_t r = 0; r < components_.size(); ++r)
     rowValues_[static_cast<Eigen::Index>(r)] = y[components_[r]];
   const std::array<double, 4> pose = poseSumsOf([&y](int n) { return Vec2(y[2 * n], y[2 * n + 1]); });
-  record(0.0, rowValues_, pose, frame);
+  fieldsOf(rowValues_.data(), fields_.data(), nullptr);
+  record(0.0, fields_.data(), pose, frame ? rowValues_.data() : nullptr);
 }
 
 void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
@@ -97,48 +118,117 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
   heldAcceleration_.resize(contacts_.size());
   rowValues_.resize(rows);
   sampleAccelerations_.resize(accelerationPolynomial_.rows());
+  // A step long enough for many samples gets a fit (once, however many calls its samples come in).
+  // It pays when the step holds at least twice as many samples as the fit evaluates exactly.
+  if (fitAllowed_ && p.h > 2.0 * (StepFit::kPoints + StepFit::kChecks) * samplePeriod_ && p.tn != fitTn_) {
+    fitTn_ = p.tn;
+    fitUsed_ = fitStep(p);
+  }
+  const bool fitted = fitAllowed_ && p.tn == fitTn_ && fitUsed_;
   for (const SampleTime& at : times) {
-    // A frame draws tensions: the whole state.
-    p.values(at.t, at.frame ? static_cast<int>(rows) : sampleRows_, rowValues_.data());
-    const double dt = at.t - p.tn;
-    evaluateTaylor(accelerationPolynomial_, static_cast<int>(accelerationPolynomial_.rows()), dt,
-                   sampleAccelerations_.data());
-    for (size_t c = 0; c < contacts_.size(); ++c)
-      heldAcceleration_[c] = sampleAccelerations_.segment<2>(2 * static_cast<Eigen::Index>(c));
+    // A frame draws tensions: the whole state. A fitted sample needs none of it.
+    if (at.frame || !fitted)
+      p.values(at.t, at.frame ? static_cast<int>(rows) : sampleRows_, rowValues_.data());
+    if (fitted) {
+      fit_.evaluate(at.t, fields_.data());
+      for (int b : exactDistanceNodes_) {
+        const int node = mesh_.boundary[static_cast<size_t>(b)];
+        const Vec2 position(p.value(rowOf_[2 * node], at.t), p.value(rowOf_[2 * node + 1], at.t));
+        fields_[kSquaredDistances + b] = boundaryDistance_->squaredDistance(static_cast<size_t>(b), position);
+      }
+    } else {
+      heldAccelerationsAt(at.t - p.tn);
+      fieldsOf(rowValues_.data(), fields_.data(), nullptr);
+    }
     std::array<double, 4> pose{};
-    evaluateTaylor(posePolynomial_, 4, dt, pose.data());
-    record(at.t, rowValues_, pose, at.frame);
+    evaluateTaylor(posePolynomial_, 4, at.t - p.tn, pose.data());
+    record(at.t, fields_.data(), pose, at.frame ? rowValues_.data() : nullptr);
   }
 }
 
-void ShapingRecorder::record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose,
-                             bool frame) {
-  const double* v = values.data();
+void ShapingRecorder::heldAccelerationsAt(double dt) {
+  evaluateTaylor(accelerationPolynomial_, static_cast<int>(accelerationPolynomial_.rows()), dt,
+                 sampleAccelerations_.data());
+  for (size_t c = 0; c < contacts_.size(); ++c)
+    heldAcceleration_[c] = sampleAccelerations_.segment<2>(2 * static_cast<Eigen::Index>(c));
+}
+
+void ShapingRecorder::exactFields(const StiffIntegrator::LocalPolynomial& p, double t, double* fields,
+                                  int* feature) {
+  p.values(t, sampleRows_, rowValues_.data());
+  heldAccelerationsAt(t - p.tn);
+  fieldsOf(rowValues_.data(), fields, feature);
+}
+
+bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p) {
+  fit_.reset(p.tn - p.h, p.tn, static_cast<int>(fields_.size()));
+  featureKept_.assign(mesh_.boundary.size(), 1);
+  const auto compareFeatures = [this] {
+    for (size_t b = 0; b < features_.size(); ++b)
+      if (nodeFeatures_[b] != features_[b]) featureKept_[b] = 0;
+  };
+  for (int j = 0; j < StepFit::kPoints; ++j) {
+    exactFields(p, fit_.node(j), fit_.values(j), j == 0 ? features_.data() : nodeFeatures_.data());
+    if (j > 0) compareFeatures();
+  }
+  fit_.finish();
+  for (int k = 0; k < StepFit::kChecks; ++k) {
+    const double t = fit_.checkPoint(k);
+    exactFields(p, t, fields_.data(), nodeFeatures_.data());
+    compareFeatures();
+    fit_.evaluate(t, checkFields_.data());
+    for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
+      if (!(std::abs(fields_[f] - checkFields_[f]) <= kForceTolerance)) return false;
+  }
+  exactDistanceNodes_.clear();
+  for (size_t b = 0; b < featureKept_.size(); ++b)
+    if (!featureKept_[b]) exactDistanceNodes_.push_back(static_cast<int>(b));
+  return true;
+}
+
+void ShapingRecorder::fieldsOf(const double* v, double* fields, int* feature) {
   auto position = [this, v](int node) { return Vec2(v[rowOf_[2 * node]], v[rowOf_[2 * node + 1]]); };
-  const int N = mesh_.nodeCount();
-  Sample s;
-  s.t = t;
   // Contact force = m pdd - F_int, pdd from the integrator's polynomial: the arms need not be
   // evaluated at every sample.
   double sq = 0.0;
-  s.contactForce.reserve(contacts_.size());
+  double* force = fields + forcesBegin_;
   for (size_t c = 0; c < contacts_.size(); ++c) {
     const int node = contacts_[c].node;
     sq += (position(node) - contacts_[c].target).squaredNorm();
-    s.contactForce.push_back(nodeMass_ * heldAcceleration_[c] -
-                             dynamics_.heldInternalForce(v, rowOf_.data(), static_cast<int>(c)));
+    const Vec2 f =
+        nodeMass_ * heldAcceleration_[c] - dynamics_.heldInternalForce(v, rowOf_.data(), static_cast<int>(c));
+    force[2 * c] = f.x();
+    force[2 * c + 1] = f.y();
   }
-  s.rmsError = contacts_.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(contacts_.size()));
+  fields[kRmsSquared] = contacts_.empty() ? 0.0 : sq / static_cast<double>(contacts_.size());
   boundary_.clear();
   for (int b : mesh_.boundary) boundary_.push_back(position(b));
-  s.area = polygonArea(boundary_);
+  fields[kArea] = polygonArea(boundary_);
+  boundaryDistance_->squaredDistances(boundary_, fields + kSquaredDistances, feature);
+}
+
+void ShapingRecorder::record(double t, const double* fields, const std::array<double, 4>& pose,
+                             const double* frameValues) {
+  Sample s;
+  s.t = t;
+  s.rmsError = std::sqrt(std::max(fields[kRmsSquared], 0.0));
+  s.area = fields[kArea];
   s.areaError = std::abs(s.area - desiredArea_);
-  s.boundaryError = boundaryDistance_->meanDistance(boundary_);
+  // A fit of the squared distances may dip below 0 by rounding, as the squared RMS may.
+  const size_t nb = mesh_.boundary.size();
+  double distances = 0.0;
+  for (size_t b = 0; b < nb; ++b) distances += std::sqrt(std::max(fields[kSquaredDistances + b], 0.0));
+  s.boundaryError = nb == 0 ? 0.0 : distances / static_cast<double>(nb);
+  s.contactForce.resize(contacts_.size());
+  const double* force = fields + forcesBegin_;
+  for (size_t c = 0; c < contacts_.size(); ++c) s.contactForce[c] = Vec2(force[2 * c], force[2 * c + 1]);
   // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
   s.pose = Eigen::Vector3d(pose[0], pose[1], std::atan2(pose[3], pose[2]));
   out_.samples.push_back(std::move(s));
 
-  if (!frame) return;
+  if (!frameValues) return;
+  const double* v = frameValues;
+  const int N = mesh_.nodeCount();
   const Eigen::VectorXd& y = frameState_;
   frameState_.resize(dynamics_.size());
   for (size_t r = 0; r < components_.size(); ++r)

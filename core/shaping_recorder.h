@@ -7,8 +7,15 @@
 // step), evaluated by Horner: far cheaper than CVodeGetDky at every sample. Its components are ordered
 // so that the ones a sample reads come first (the boundary positions and what the contact forces need);
 // a frame evaluates all of them.
+//
+// A long step (after Set 1's first seconds, 0.5 s and 50 samples each) takes its samples from a fit
+// instead (core/step_fit.h): the sample's quantities exactly at 11 points of the step, and the
+// polynomial of degree 10 through them at every sample. Why that is exact but for rounding, and where it
+// is not used, is in shaping_recorder.cpp. The environment variable RHEOSHAPE_EXACT_SAMPLES turns it off
+// (for comparisons).
 #include "core/recording.h"
 #include "core/simulation.h"
+#include "core/step_fit.h"
 #include "core/stiff_integrator.h"
 
 #include <Eigen/Core>
@@ -30,9 +37,10 @@ public:
   };
 
   /// Everything referred to must outlive the recorder; samples and frames are appended to `out`.
+  /// samplePeriod (s) decides which steps are long enough for a fit.
   ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts, const CoupledDynamics& dynamics,
                   const std::vector<Vec2>& desiredPolygon, double desiredArea, double nodeMass,
-                  Recording& out);
+                  double samplePeriod, Recording& out);
   ~ShapingRecorder();
   ShapingRecorder(const ShapingRecorder&) = delete;
   ShapingRecorder& operator=(const ShapingRecorder&) = delete;
@@ -47,14 +55,29 @@ public:
 private:
   template <class Position>
   std::array<double, 4> poseSumsOf(const Position& position) const;  // position(n): node n, m
-  /// values: the state's components in row order (all of them for a frame, else the first sampleRows_).
-  void record(double t, const Eigen::VectorXd& values, const std::array<double, 4>& pose, bool frame);
+  // A sample's quantities that a step's fit interpolates, in this order: the squared RMS error (m^2),
+  // the area (m^2), the squared distance of each boundary node to the desired polygon (m^2), then x and y
+  // of each contact force (N, from forcesBegin_).
+  enum Field { kRmsSquared, kArea, kSquaredDistances };
+  /// The fields from the state's components in row order (the first sampleRows_) and heldAcceleration_;
+  /// feature (or nullptr): each boundary node's closest feature of the desired polygon (BoundaryDistance).
+  void fieldsOf(const double* values, double* fields, int* feature);
+  void heldAccelerationsAt(double dt);  // heldAcceleration_ at t = tn + dt of the current step
+  /// The fields at t within the step of p, evaluated exactly.
+  void exactFields(const StiffIntegrator::LocalPolynomial& p, double t, double* fields, int* feature);
+  /// Fits the fields over the step of p; false where the fit misses the exact forces by more than
+  /// kForceTolerance at a check point. A boundary node whose closest feature changes within the step
+  /// keeps exact squared distances (exactDistanceNodes_).
+  bool fitStep(const StiffIntegrator::LocalPolynomial& p);
+  /// Appends the sample; frameValues: all of the state's components in row order, for a frame.
+  void record(double t, const double* fields, const std::array<double, 4>& pose, const double* frameValues);
 
   const Mesh& mesh_;
   const std::vector<Contact>& contacts_;
   const CoupledDynamics& dynamics_;
   double desiredArea_;
-  double nodeMass_;  // kg, the plant's
+  double nodeMass_;      // kg, the plant's
+  double samplePeriod_;  // s
   Recording& out_;
   std::unique_ptr<BoundaryDistance> boundaryDistance_;
 
@@ -72,7 +95,19 @@ private:
   // x and y per contact, formed once per step (cheaper than LocalPolynomial::rate at every sample).
   Eigen::MatrixXd accelerationPolynomial_;
 
+  // The fit of the current step (fitTn_: its end, s; NaN for none) and whether it is used.
+  bool fitAllowed_ = true;
+  StepFit fit_;
+  double fitTn_;
+  bool fitUsed_ = false;
+
+  int forcesBegin_ = 0;  // the first force in the fields
+
   // Scratch.
+  std::vector<double> fields_, checkFields_;
+  std::vector<int> features_, nodeFeatures_;
+  std::vector<char> featureKept_;        // per boundary node, within the step being fitted
+  std::vector<int> exactDistanceNodes_;  // indices into mesh_.boundary
   Eigen::VectorXd rowValues_;            // the polynomial's rows at the sample
   Eigen::VectorXd sampleAccelerations_;  // m/s^2, x y per contact
   std::vector<Vec2> heldAcceleration_;   // m/s^2, per contact, at the sample

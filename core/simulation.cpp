@@ -235,7 +235,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode)
     if (recordFrames) recording_.frames.reserve(expected(is.framePeriod));
   }
   recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
-                                               scenario_.plant.nodeMass, recording_);
+                                               scenario_.plant.nodeMass, is.samplePeriod, recording_);
   polynomial.components = recorder->components();
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
   const Eigen::VectorXd rest = dynamics->restState();

@@ -213,11 +213,14 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   if (steps() == 0) return false;
   realtype tn = 0.0;
   int order = 0;
+  realtype h = 0.0;
   CVodeGetCurrentTime(impl_->mem, &tn);
+  CVodeGetLastStep(impl_->mem, &h);
   CVodeGetLastOrder(impl_->mem, &order);
   // At t = t_n, CVodeGetDky(k) is the k-th derivative of CVODE's interpolating polynomial, which has
   // degree `order`; its Taylor coefficients are those derivatives over k!.
   p.tn = tn;
+  p.h = h;
   p.c.resize(static_cast<Eigen::Index>(p.components.size()), order + 1);
   Vector& dky = impl_->derivativeScratch;
   dky.resize(y_.size());
@@ -269,6 +272,13 @@ void evaluateTaylor(const Eigen::MatrixXd& coefficients, int rows, double dt, do
 
 void StiffIntegrator::LocalPolynomial::values(double t, int rows, double* out) const {
   evaluateTaylor(c, rows, t - tn, out);
+}
+
+double StiffIntegrator::LocalPolynomial::value(int j, double t) const {
+  const double dt = t - tn;
+  double v = 0.0;
+  for (Eigen::Index k = c.cols() - 1; k >= 0; --k) v = v * dt + c(j, k);
+  return v;
 }
 
 double StiffIntegrator::LocalPolynomial::rate(int j, double t) const {

@@ -48,10 +48,12 @@ public:
   /// hundred components at many sample times is far cheaper than interpolating the whole state.
   struct LocalPolynomial {
     double tn = 0.0;              // s
+    double h = 0.0;               // s, the step's length: it spans [tn - h, tn]
     std::vector<int> components;  // indices into y
     Eigen::MatrixXd c;            // components.size() x (order + 1): one column per power
     /// The first `rows` components at t into out.
     void values(double t, int rows, double* out) const;
+    double value(int j, double t) const;  // row j only
     double rate(int j, double t) const;
   };
 

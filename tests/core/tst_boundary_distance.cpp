@@ -103,6 +103,30 @@ private slots:
     }
   }
 
+  // A recorder's fit relies on it: while a point keeps its feature, its squared distance is that
+  // feature's (a segment's line or one vertex), and the feature changes where the closest point does.
+  void featuresNameTheClosestSegmentInteriorOrVertex() {
+    const std::vector<Vec2> square{Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0),
+                                   Vec2(0, -1)};  // segment 0: (1,0)-(0,1)
+    BoundaryDistance distance(square);
+    std::vector<Vec2> point{Vec2(0.7, 0.7)};
+    double squared = 0.0;
+    int feature = -1;
+    distance.squaredDistances(point, &squared, &feature);
+    QCOMPARE(feature, 0);  // interior of segment 0
+    QVERIFY(std::abs(squared - std::pow((0.7 + 0.7 - 1.0) / std::sqrt(2.0), 2)) < 1e-15);
+    for (const double x : {0.75, 0.8, 0.9}) {  // along the segment, off its middle: still the interior
+      point[0] = Vec2(x + 0.2, 1.2 - x);
+      distance.squaredDistances(point, &squared, &feature);
+      QCOMPARE(feature, 0);
+      QVERIFY(std::abs(squared - std::pow(0.4 / std::sqrt(2.0), 2)) < 1e-15);
+    }
+    point[0] = Vec2(1.5, 0.1);  // beyond vertex (1, 0), outside both of its segments' spans
+    distance.squaredDistances(point, &squared, &feature);
+    QVERIFY2(feature == 1 || feature == 3 * 3 + 2, qPrintable(QString::number(feature)));  // the vertex
+    QVERIFY(std::abs(squared - (0.25 + 0.01)) < 1e-15);
+  }
+
   void emptyPolygonAndNoPoints() {
     BoundaryDistance none({});
     QCOMPARE(none.meanDistance({Vec2(1.0, 2.0)}), 0.0);

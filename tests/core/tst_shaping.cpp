@@ -173,7 +173,7 @@ private slots:
     // call returns. Advancing in the GUI's short slices (which end inside steps) must give, bit for bit,
     // what one call gives, and every slice must return with its samples recorded.
     const Scenario scenario = bundled("paper-set1-square-n24.json");
-    const double tEnd = 3.0;
+    const double tEnd = 6.0;  // steps of 0.3 s and more after 3 s: their samples come from a fit
     Simulation whole(scenario);
     QCOMPARE(status(whole.advanceTo(tEnd)), QString("ready"));
     Simulation sliced(scenario);
@@ -202,15 +202,59 @@ private slots:
     const Scenario scenario = bundled("paper-set1-ellipse-n12.json");
     Simulation run(scenario, SetupMode::Run);
     Simulation batch(scenario, SetupMode::Batch);
-    QCOMPARE(status(run.advanceTo(2.0)), QString("ready"));
-    QCOMPARE(status(batch.advanceTo(2.0)), QString("ready"));
+    QCOMPARE(status(run.advanceTo(6.0)), QString("ready"));  // fitted steps after 3 s
+    QCOMPARE(status(batch.advanceTo(6.0)), QString("ready"));
     QCOMPARE(batch.steps(), run.steps());
-    QCOMPARE(run.recording().frames.size(), size_t{41});  // t = 0, 0.05, ..., 2 s
+    QCOMPARE(run.recording().frames.size(), size_t{121});  // t = 0, 0.05, ..., 6 s
     QVERIFY(batch.recording().frames.empty());
     QVERIFY(!run.recording().samples.empty());
     const QString difference = firstSampleDifference(run.recording(), batch.recording());
     QVERIFY2(difference.isEmpty(), qPrintable(difference));
     QVERIFY(batch.snapshot().nodes == run.snapshot().nodes);
+  }
+
+  // A long step's samples come from a fit of degree 10 through exact values at 11 points of the step
+  // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
+  // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
+  // reproduces, and the forces are held to the fit's test tolerance.
+  void fittedSamplesAreTheExactOnes_data() {
+    QTest::addColumn<QString>("file");
+    QTest::newRow("Set 1 ellipse n36") << "paper-set1-ellipse-n36.json";
+    QTest::newRow("Set 1 square n12") << "paper-set1-square-n12.json";
+  }
+  void fittedSamplesAreTheExactOnes() {
+    QFETCH(QString, file);
+    const Scenario scenario = bundled(file);
+    qputenv("RHEOSHAPE_EXACT_SAMPLES", "1");
+    Simulation exact(scenario, SetupMode::Batch);
+    qunsetenv("RHEOSHAPE_EXACT_SAMPLES");
+    Simulation fitted(scenario, SetupMode::Batch);
+    QCOMPARE(status(exact.run()), QString("ok"));
+    QCOMPARE(status(fitted.run()), QString("ok"));
+    const std::vector<Sample>& a = exact.recording().samples;
+    const std::vector<Sample>& b = fitted.recording().samples;
+    QCOMPARE(b.size(), a.size());
+    double rms = 0.0, area = 0.0, boundary = 0.0, force = 0.0;
+    size_t differing = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      QCOMPARE(b[i].t, a[i].t);
+      QVERIFY(b[i].pose == a[i].pose);  // a polynomial of the step, evaluated alike
+      rms = std::max(rms, std::abs(b[i].rmsError - a[i].rmsError));
+      area = std::max(area, std::abs(b[i].area - a[i].area));
+      boundary = std::max(boundary, std::abs(b[i].boundaryError - a[i].boundaryError));
+      for (size_t c = 0; c < a[i].contactForce.size(); ++c)
+        force = std::max(force, (b[i].contactForce[c] - a[i].contactForce[c]).cwiseAbs().maxCoeff());
+      differing += b[i].rmsError != a[i].rmsError || b[i].contactForce != a[i].contactForce;
+    }
+    const QString worst = QString("rms %1 m, area %2 m^2, boundary %3 m, force %4 N")
+                              .arg(rms)
+                              .arg(area)
+                              .arg(boundary)
+                              .arg(force);
+    qInfo("%s: %zu of %zu samples differ from the exact ones; worst differences %s", qPrintable(file),
+          differing, a.size(), qPrintable(worst));
+    QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 1e-15 && force <= 1e-11, qPrintable(worst));
+    QVERIFY2(differing > a.size() / 2, "most samples of these runs lie in long steps: the fit must be used");
   }
 
 private:

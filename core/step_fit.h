@@ -1,0 +1,77 @@
+#pragma once
+// Functions of time over one integrator step from their exact values at a few points: the polynomial
+// of degree 10 through them at the Chebyshev-Lobatto points of the step, evaluated in barycentric form
+// (stable, and exact at the points). The recorder takes the samples of a long step from it instead of
+// evaluating each one (core/shaping_recorder.h). A polynomial of degree <= 10 is reproduced to rounding;
+// any other function is tested at checkPoint(), where such an interpolant errs most.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace rheo {
+
+class StepFit {
+public:
+  static constexpr int kDegree = 10;  // 2 q for CVODE's highest order q = 5 (shaping_recorder.cpp)
+  static constexpr int kPoints = kDegree + 1;
+  static constexpr int kChecks = 2;
+
+  /// Nodes on [t0, t1] (s) for `fields` values each; the values are then set through values(j), and
+  /// finish() makes them ready for evaluate().
+  void reset(double t0, double t1, int fields) {
+    fields_ = fields;
+    mid_ = 0.5 * (t0 + t1);
+    half_ = 0.5 * (t1 - t0);
+    for (int j = 0; j < kPoints; ++j) nodes_[j] = at(std::numbers::pi * j / kDegree);
+    values_.assign(static_cast<size_t>(kPoints * fields), 0.0);
+  }
+  /// Node j (s), from t1 down to t0.
+  double node(int j) const { return nodes_[j]; }
+  /// Between the first two nodes and between the two middle ones: the error of an interpolant at these
+  /// nodes equioscillates in the angle, with its extrema between nodes.
+  double checkPoint(int k) const {
+    const int j = k == 0 ? 0 : kDegree / 2 - 1;
+    return at(std::numbers::pi * (j + 0.5) / kDegree);
+  }
+  double* values(int j) { return values_.data() + static_cast<size_t>(j * fields_); }
+  /// After the values of all nodes are set: stores them field by field for evaluate().
+  void finish() {
+    byField_.resize(values_.size());
+    for (int j = 0; j < kPoints; ++j)
+      for (int f = 0; f < fields_; ++f)
+        byField_[static_cast<size_t>(f * kPoints + j)] = values_[static_cast<size_t>(j * fields_ + f)];
+  }
+
+  /// All fields at t in [t0, t1] into out.
+  void evaluate(double t, double* out) const {
+    double weight[kPoints];
+    double total = 0.0;
+    for (int j = 0; j < kPoints; ++j) {
+      const double d = t - nodes_[j];
+      if (d == 0.0) {  // on a node: its values, exactly
+        for (int f = 0; f < fields_; ++f) out[f] = values_[static_cast<size_t>(j * fields_ + f)];
+        return;
+      }
+      // Barycentric weights of the Chebyshev-Lobatto points: (-1)^j, halved at both ends.
+      weight[j] = ((j % 2 == 0) ? 1.0 : -1.0) * ((j == 0 || j == kDegree) ? 0.5 : 1.0) / d;
+      total += weight[j];
+    }
+    for (double& w : weight) w /= total;
+    using Column = Eigen::Matrix<double, kPoints, 1>;  // fixed size: unrolled
+    const Eigen::Map<const Column> weights(weight);
+    for (int f = 0; f < fields_; ++f)
+      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f * kPoints)).dot(weights);
+  }
+
+private:
+  double at(double angle) const { return mid_ + half_ * std::cos(angle); }
+  int fields_ = 0;
+  double mid_ = 0.0, half_ = 0.0;  // s, the step's middle and half its length
+  double nodes_[kPoints] = {};     // s
+  std::vector<double> values_;     // node-major: values_[j * fields_ + f]
+  std::vector<double> byField_;    // field-major: byField_[f * kPoints + j]
+};
+
+}  // namespace rheo
