@@ -128,6 +128,7 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
 }
 
 bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
+  factored_ = false;  // j_ changes below, also when the new J is refused
   if (J.nonZeros() != nonZeros_ && !analyse(J)) return false;
   j_.assign(J.valuePtr(), J.valuePtr() + J.nonZeros());
   // The reduction relies on the structure: checked on the values.
@@ -136,7 +137,6 @@ bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
   for (std::int64_t p : mustBeZero_)
     if (j_[p] != 0.0) return false;
   hasJacobian_ = true;
-  factored_ = false;
   return true;
 }
 

@@ -12,15 +12,16 @@
 
 namespace rheo {
 
-// How far a step's fit may miss the exact contact forces at its check points, N. The forces are smooth
-// over a long step, not polynomial: where the fit passes, it meets them to rounding (2e-15 N at most over
-// the paper's runs). The other fields need no test. Within a step the positions are polynomials of the
-// step's order q <= 5 (CVODE's BDF), so the squared RMS error, the area and the squared distance of a
-// boundary node to its closest segment or vertex of the desired polygon are polynomials of degree
-// 2 q <= 10 in t, which the fit reproduces. A node whose closest feature changes within the step (seen
-// at the 13 points) gets its distance evaluated at every sample instead.
+// How far a step's fit may miss the exact contact forces at its check points, relative to the largest
+// force at its nodes. The forces are smooth over a long step, not polynomial: where the fit passes, it
+// meets them to rounding (2e-15 N on forces of up to 30 N over the paper's runs). The other fields need no
+// test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
+// squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
+// the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
+// closest feature changes within the step (as seen at the 13 exact points) gets its distance evaluated at
+// every sample instead; one that leaves its feature and comes back between two of those points is missed.
 namespace {
-constexpr double kForceTolerance = 1e-11;  // N
+constexpr double kRelativeForceTolerance = 1e-12;
 }  // namespace
 
 ShapingRecorder::ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts,
@@ -120,8 +121,11 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
   sampleAccelerations_.resize(accelerationPolynomial_.rows());
   // A step long enough for many samples gets a fit (once, however many calls its samples come in).
   // It pays when the step holds at least twice as many samples as the fit evaluates exactly.
-  if (fitAllowed_ && p.h > 2.0 * (StepFit::kPoints + StepFit::kChecks) * samplePeriod_ && p.tn != fitTn_) {
+  // The fit's degree must cover the squared positions (CVODE's order is at most 5: it always does).
+  if (fitAllowed_ && p.h > 2.0 * (StepFit::kPoints + StepFit::kChecks) * samplePeriod_ && p.tn != fitTn_ &&
+      2 * (powers - 1) <= StepFit::kDegree) {
     fitTn_ = p.tn;
+    fitUsed_ = false;  // until the fit is complete
     fitUsed_ = fitStep(p);
   }
   const bool fitted = fitAllowed_ && p.tn == fitTn_ && fitUsed_;
@@ -167,18 +171,23 @@ bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p) {
     for (size_t b = 0; b < features_.size(); ++b)
       if (nodeFeatures_[b] != features_[b]) featureKept_[b] = 0;
   };
+  double largestForce = 0.0;  // N, any component at any node
   for (int j = 0; j < StepFit::kPoints; ++j) {
-    exactFields(p, fit_.node(j), fit_.values(j), j == 0 ? features_.data() : nodeFeatures_.data());
+    double* values = fit_.values(j);
+    exactFields(p, fit_.node(j), values, j == 0 ? features_.data() : nodeFeatures_.data());
     if (j > 0) compareFeatures();
+    for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
+      largestForce = std::max(largestForce, std::abs(values[f]));
   }
   fit_.finish();
+  const double forceTolerance = kRelativeForceTolerance * largestForce;
   for (int k = 0; k < StepFit::kChecks; ++k) {
     const double t = fit_.checkPoint(k);
     exactFields(p, t, fields_.data(), nodeFeatures_.data());
     compareFeatures();
     fit_.evaluate(t, checkFields_.data());
     for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
-      if (!(std::abs(fields_[f] - checkFields_[f]) <= kForceTolerance)) return false;
+      if (!(std::abs(fields_[f] - checkFields_[f]) <= forceTolerance)) return false;
   }
   exactDistanceNodes_.clear();
   for (size_t b = 0; b < featureKept_.size(); ++b)

@@ -65,9 +65,9 @@ private:
   void heldAccelerationsAt(double dt);  // heldAcceleration_ at t = tn + dt of the current step
   /// The fields at t within the step of p, evaluated exactly.
   void exactFields(const StiffIntegrator::LocalPolynomial& p, double t, double* fields, int* feature);
-  /// Fits the fields over the step of p; false where the fit misses the exact forces by more than
-  /// kForceTolerance at a check point. A boundary node whose closest feature changes within the step
-  /// keeps exact squared distances (exactDistanceNodes_).
+  /// Fits the fields over the step of p; false where the fit misses the exact forces at a check point by
+  /// more than kRelativeForceTolerance of the largest. A boundary node whose closest feature changes
+  /// within the step keeps exact squared distances (exactDistanceNodes_).
   bool fitStep(const StiffIntegrator::LocalPolynomial& p);
   /// Appends the sample; frameValues: all of the state's components in row order, for a frame.
   void record(double t, const double* fields, const std::array<double, 4>& pose, const double* frameValues);
@@ -96,7 +96,7 @@ private:
   Eigen::MatrixXd accelerationPolynomial_;
 
   // The fit of the current step (fitTn_: its end, s; NaN for none) and whether it is used.
-  bool fitAllowed_ = true;
+  bool fitAllowed_;  // RHEOSHAPE_EXACT_SAMPLES unset
   StepFit fit_;
   double fitTn_;
   bool fitUsed_ = false;

@@ -3,7 +3,7 @@
 // of degree 10 through them at the Chebyshev-Lobatto points of the step, evaluated in barycentric form
 // (stable, and exact at the points). The recorder takes the samples of a long step from it instead of
 // evaluating each one (core/shaping_recorder.h). A polynomial of degree <= 10 is reproduced to rounding;
-// any other function is tested at checkPoint(), where such an interpolant errs most.
+// any other function is tested at two checkPoint()s, which sample the error but cannot bound it.
 #include <Eigen/Core>
 
 #include <cmath>
@@ -29,10 +29,13 @@ public:
   }
   /// Node j (s), from t1 down to t0.
   double node(int j) const { return nodes_[j]; }
-  /// Between the first two nodes and between the two middle ones: the error of an interpolant at these
-  /// nodes equioscillates in the angle, with its extrema between nodes.
+  /// Between two nodes, one in each half of the step. The error of the interpolant of f is
+  /// f[nodes, t] w(t), and |w| ~ sin(theta) |sin(10 theta)| (t = mid + half cos theta) is largest
+  /// between the middle nodes and small near the ends; the checks lie between nodes 3 and 4 and between
+  /// nodes 6 and 7, where it is 0.89 of that, so that a function varying faster near either end is seen.
   double checkPoint(int k) const {
-    const int j = k == 0 ? 0 : kDegree / 2 - 1;
+    static_assert(kChecks == 2, "one check per half of the step");
+    const int j = k == 0 ? 3 : kDegree - 4;
     return at(std::numbers::pi * (j + 0.5) / kDegree);
   }
   double* values(int j) { return values_.data() + static_cast<size_t>(j * fields_); }

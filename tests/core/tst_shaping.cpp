@@ -216,7 +216,7 @@ private slots:
   // A long step's samples come from a fit of degree 10 through exact values at 11 points of the step
   // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
   // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
-  // reproduces, and the forces are held to the fit's test tolerance.
+  // reproduces, and the forces, smooth, come out as close.
   void fittedSamplesAreTheExactOnes_data() {
     QTest::addColumn<QString>("file");
     QTest::newRow("Set 1 ellipse n36") << "paper-set1-ellipse-n36.json";
@@ -234,7 +234,7 @@ private slots:
     const std::vector<Sample>& a = exact.recording().samples;
     const std::vector<Sample>& b = fitted.recording().samples;
     QCOMPARE(b.size(), a.size());
-    double rms = 0.0, area = 0.0, boundary = 0.0, force = 0.0;
+    double rms = 0.0, area = 0.0, boundary = 0.0, force = 0.0, largestForce = 0.0;
     size_t differing = 0;
     for (size_t i = 0; i < a.size(); ++i) {
       QCOMPARE(b[i].t, a[i].t);
@@ -242,8 +242,10 @@ private slots:
       rms = std::max(rms, std::abs(b[i].rmsError - a[i].rmsError));
       area = std::max(area, std::abs(b[i].area - a[i].area));
       boundary = std::max(boundary, std::abs(b[i].boundaryError - a[i].boundaryError));
-      for (size_t c = 0; c < a[i].contactForce.size(); ++c)
+      for (size_t c = 0; c < a[i].contactForce.size(); ++c) {
         force = std::max(force, (b[i].contactForce[c] - a[i].contactForce[c]).cwiseAbs().maxCoeff());
+        largestForce = std::max(largestForce, a[i].contactForce[c].cwiseAbs().maxCoeff());
+      }
       differing += b[i].rmsError != a[i].rmsError || b[i].contactForce != a[i].contactForce;
     }
     const QString worst = QString("rms %1 m, area %2 m^2, boundary %3 m, force %4 N")
@@ -253,7 +255,9 @@ private slots:
                               .arg(force);
     qInfo("%s: %zu of %zu samples differ from the exact ones; worst differences %s", qPrintable(file),
           differing, a.size(), qPrintable(worst));
-    QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 1e-15 && force <= 1e-11, qPrintable(worst));
+    // Rounding, with a margin: the fit's own test admits forces 1e-12 of the largest off at its checks.
+    QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 1e-15 && force <= 1e-13 * largestForce,
+             qPrintable(worst));
     QVERIFY2(differing > a.size() / 2, "most samples of these runs lie in long steps: the fit must be used");
   }
 

@@ -5,6 +5,7 @@
 #include "core/step_fit.h"
 
 #include <QtTest>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -43,9 +44,9 @@ private slots:
     QCOMPARE(fit.node(0), 2.5);
     QVERIFY(std::abs(fit.node(StepFit::kDegree) - 2.0) < 1e-15);
     for (int j = 1; j <= StepFit::kDegree; ++j) QVERIFY(fit.node(j) < fit.node(j - 1));
-    QVERIFY(fit.checkPoint(0) < fit.node(0) && fit.checkPoint(0) > fit.node(1));
-    const int m = StepFit::kDegree / 2;
-    QVERIFY(fit.checkPoint(1) < fit.node(m - 1) && fit.checkPoint(1) > fit.node(m));
+    // One check in each half, between two nodes.
+    QVERIFY(fit.checkPoint(0) < fit.node(3) && fit.checkPoint(0) > fit.node(4) && fit.checkPoint(0) > 2.25);
+    QVERIFY(fit.checkPoint(1) < fit.node(6) && fit.checkPoint(1) > fit.node(7) && fit.checkPoint(1) < 2.25);
   }
 
   void reproducesPolynomialsUpToDegreeTen() {
@@ -65,6 +66,43 @@ private slots:
       const double error = worstError(p, t0, t1, 97, fit);
       QVERIFY2(error < 1e-13, qPrintable(QString("degree %1: %2").arg(degree).arg(error)));
     }
+  }
+
+  // What the recorder relies on: positions moving as polynomials of CVODE's highest order, 5, give an
+  // area and a squared distance to a segment's line of degree 10, which the fit must reproduce.
+  void reproducesAreaAndSquaredDistanceOfOrderFiveMotion() {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double t0 = 20.0, t1 = 20.5;
+    std::vector<std::array<double, 6>> cx(5), cy(5);  // five vertices, Taylor coefficients in (t - t0) / 0.5
+    for (int v = 0; v < 5; ++v)
+      for (int k = 0; k < 6; ++k) {
+        cx[v][k] = k == 0 ? 0.04 * std::cos(1.2566 * v) : 0.004 * u(rng);
+        cy[v][k] = k == 0 ? 0.04 * std::sin(1.2566 * v) : 0.004 * u(rng);
+      }
+    const auto at = [t0](const std::array<double, 6>& c, double t) {
+      const double x = (t - t0) / 0.5;
+      double v = 0.0;
+      for (int k = 5; k >= 0; --k) v = v * x + c[k];
+      return v;
+    };
+    const auto area = [&](double t) {
+      double a = 0.0;
+      for (int v = 0; v < 5; ++v) {
+        const int w = (v + 1) % 5;
+        a += at(cx[v], t) * at(cy[w], t) - at(cx[w], t) * at(cy[v], t);
+      }
+      return 0.5 * a;
+    };
+    const auto squaredLineDistance = [&](double t) {  // vertex 0 to the line through (0.05, 0), (0, 0.05)
+      const double d = (at(cx[0], t) + at(cy[0], t) - 0.05) / std::sqrt(2.0);
+      return d * d;
+    };
+    StepFit fit;
+    const double areaError = worstError(area, t0, t1, 101, fit);
+    QVERIFY2(areaError < 1e-16, qPrintable(QString::number(areaError)));  // of 4e-3 m^2: rounding
+    const double distanceError = worstError(squaredLineDistance, t0, t1, 101, fit);
+    QVERIFY2(distanceError < 1e-17, qPrintable(QString::number(distanceError)));  // of ~1e-4 m^2
   }
 
   void approximatesASmoothFunctionToRounding() {
