@@ -58,7 +58,8 @@ public:
       const double px = points[k].x(), py = points[k].y();
       squared[k] = squaredDistance(px, py, cache_[k]);
       if (!feature) continue;
-      const auto i = static_cast<size_t>(cache_[k] + 1);  // segment s is stored at s + 1
+      const int slot = cache_[k] + 1;  // segment s is stored at s + 1
+      const auto i = static_cast<size_t>(slot);
       const double t = ((px - ax_[i]) * abx_[i] + (py - ay_[i]) * aby_[i]) * inverseLengthSquared_[i];
       feature[k] = 3 * cache_[k] + (t <= 0.0 ? 1 : t >= 1.0 ? 2 : 0);
     }

@@ -25,7 +25,7 @@ public:
     mid_ = 0.5 * (t0 + t1);
     half_ = 0.5 * (t1 - t0);
     for (int j = 0; j < kPoints; ++j) nodes_[j] = at(std::numbers::pi * j / kDegree);
-    values_.assign(static_cast<size_t>(kPoints * fields), 0.0);
+    values_.assign(static_cast<size_t>(kPoints) * static_cast<size_t>(fields), 0.0);
   }
   /// Node j (s), from t1 down to t0.
   double node(int j) const { return nodes_[j]; }
@@ -38,13 +38,13 @@ public:
     const int j = k == 0 ? 3 : kDegree - 4;
     return at(std::numbers::pi * (j + 0.5) / kDegree);
   }
-  double* values(int j) { return values_.data() + static_cast<size_t>(j * fields_); }
+  double* values(int j) { return values_.data() + index(j, 0); }
   /// After the values of all nodes are set: stores them field by field for evaluate().
   void finish() {
     byField_.resize(values_.size());
     for (int j = 0; j < kPoints; ++j)
       for (int f = 0; f < fields_; ++f)
-        byField_[static_cast<size_t>(f * kPoints + j)] = values_[static_cast<size_t>(j * fields_ + f)];
+        byField_[static_cast<size_t>(f) * kPoints + static_cast<size_t>(j)] = values_[index(j, f)];
   }
 
   /// All fields at t in [t0, t1] into out.
@@ -54,7 +54,7 @@ public:
     for (int j = 0; j < kPoints; ++j) {
       const double d = t - nodes_[j];
       if (d == 0.0) {  // on a node: its values, exactly
-        for (int f = 0; f < fields_; ++f) out[f] = values_[static_cast<size_t>(j * fields_ + f)];
+        for (int f = 0; f < fields_; ++f) out[f] = values_[index(j, f)];
         return;
       }
       // Barycentric weights of the Chebyshev-Lobatto points: (-1)^j, halved at both ends.
@@ -65,11 +65,14 @@ public:
     using Column = Eigen::Matrix<double, kPoints, 1>;  // fixed size: unrolled
     const Eigen::Map<const Column> weights(weight);
     for (int f = 0; f < fields_; ++f)
-      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f * kPoints)).dot(weights);
+      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f) * kPoints).dot(weights);
   }
 
 private:
   double at(double angle) const { return mid_ + half_ * std::cos(angle); }
+  size_t index(int node, int field) const {  // of a value in values_
+    return static_cast<size_t>(node) * static_cast<size_t>(fields_) + static_cast<size_t>(field);
+  }
   int fields_ = 0;
   double mid_ = 0.0, half_ = 0.0;  // s, the step's middle and half its length
   double nodes_[kPoints] = {};     // s
