@@ -48,7 +48,7 @@ public:
   }
 
   /// Point k's squared distance at p (m^2), after a call of squaredDistances() for all of them.
-  double squaredDistance(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
+  double squaredDistanceOf(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
   /// The squared distance of each point (m^2) and the feature of the polygon closest to it: 3 s for the
   /// interior of segment s, 3 s + 1 and 3 s + 2 for its start and end. While a point keeps its feature,
   /// its squared distance is a quadratic function of its position. feature may be nullptr.
@@ -67,9 +67,7 @@ public:
 
 private:
   // Squared distances to the segments s and s + 1 (s may be -1 or n), m^2.
-  // Inlined by force: gcc 12 stopped inlining it into the recorder once that grew, which cost Set 1 12 M
-  // instructions (callgrind), 7 % of its sampling.
-  [[gnu::always_inline]] Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
+  Eigen::Array2d pairSquaredDistance(double px, double py, int s) const {
     using Map = Eigen::Map<const Eigen::Array2d>;
     const int slot = s + 1;  // segment s is stored at s + 1 (see the constructor)
     const auto i = static_cast<size_t>(slot);

@@ -138,7 +138,8 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
       for (int b : exactDistanceNodes_) {
         const int node = mesh_.boundary[static_cast<size_t>(b)];
         const Vec2 position(p.value(rowOf_[2 * node], at.t), p.value(rowOf_[2 * node + 1], at.t));
-        fields_[kSquaredDistances + b] = boundaryDistance_->squaredDistance(static_cast<size_t>(b), position);
+        fields_[kSquaredDistances + b] =
+            boundaryDistance_->squaredDistanceOf(static_cast<size_t>(b), position);
       }
     } else {
       heldAccelerationsAt(at.t - p.tn);
