@@ -8,3 +8,7 @@ target_link_libraries(rheoshape_core
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::KLU)
 rheoshape_warnings(rheoshape_core)
+# Eigen's and the standard library's headers, parsed once instead of in each of the 19 files (1.5 s each;
+# tests/CMakeLists.txt says how to build without).
+target_precompile_headers(rheoshape_core PRIVATE
+  <Eigen/Core> <Eigen/SparseCore> <algorithm> <cmath> <functional> <memory> <string> <vector>)

@@ -79,10 +79,12 @@ fi
 logs=$(mktemp -d /tmp/rheoshape-clang-tidy.XXXXXX)
 trap 'rm -rf "$logs"' EXIT
 
-# Every core file has the same flags: the first file's command, compiling a batch instead.
+# Every core file has the same flags: the first file's command, compiling a batch instead. Without the
+# precompiled header (core/CMakeLists.txt): a GCC build's is no PCH file to clang, and the batches include
+# the headers themselves.
 first=$(realpath "${files[0]}")
 command=$(grep -B1 -F "\"file\": \"$first\"" "$build/compile_commands.json" | sed -n 's/^ *"command": "\(.*\)",$/\1/p' |
-  head -n 1 | sed -E 's/ -o [^ ]+ -c [^ ]+$//')
+  head -n 1 | sed -E 's/ -o [^ ]+ -c [^ ]+$//; s/ -Winvalid-pch//; s/ (-Xclang )?-include(-pch)? (-Xclang )?[^ ]*cmake_pch[^ ]*//g')
 if [ -z "$command" ]; then
   echo "error: no compile command for $first in $build/compile_commands.json" >&2
   exit 2

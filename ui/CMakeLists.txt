@@ -11,3 +11,9 @@ target_compile_definitions(rheoshape_ui PRIVATE
   RHEOSHAPE_SOURCE_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/resources/scenarios"
   QT_NO_CAST_FROM_BYTEARRAY QT_NO_URL_CAST_FROM_STRING QT_NO_NARROWING_CONVERSIONS_IN_CONNECT)
 rheoshape_warnings(rheoshape_ui)
+# Qt's headers took 3-5 s of each of the 30 translation units' compile; parsed once here (tests/CMakeLists.txt
+# says more, and how to build without).
+target_precompile_headers(rheoshape_ui PRIVATE
+  <QApplication> <QColor> <QComboBox> <QDir> <QFileInfo> <QFormLayout> <QGroupBox> <QHBoxLayout> <QLabel>
+  <QPainter> <QPointF> <QPushButton> <QSaveFile> <QSettings> <QSpinBox> <QString> <QStringList> <QTimer>
+  <QVBoxLayout> <QVector> <QWidget> <Eigen/Core> <memory> <string> <vector>)
