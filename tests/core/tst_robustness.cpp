@@ -75,21 +75,30 @@ private slots:
   // norms were made smooth there, the ellipse run failed CVODE's error test (t = 15.8 s at rel_tol 3e-6,
   // 12.5 s at 9e-6) and the square run took 304 000 steps at 9e-6; any round-off change could do the same
   // at the files' own tolerance. The whole run matters: CVODE's first step depends on the end time.
+  // Longer steps (max_step_s 2 s, at the files' own tolerances): once a step of seconds fails its error test,
+  // the restarted low-order steps must come down to the boundary layer's scale. With CVODE's default limit of
+  // 7 error test failures per step both runs stopped as diverged (t = 15.0 s and 22.0 s); the limit is now 20.
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");
-    QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6;
+    QTest::addColumn<double>("maxStep");
+    QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6 << 0.5;
     // 5 669 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
-    QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5;
+    QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5 << 0.5;
+    QTest::newRow("ellipse, max_step 2 s") << "ellipse" << 1e-6 << 2.0;
+    QTest::newRow("square, max_step 2 s") << "square" << 1e-6 << 2.0;
   }
   void finalApproachFinishesAtOtherTolerances() {
     QFETCH(QString, shape);
     QFETCH(double, relTol);
+    QFETCH(double, maxStep);
     Scenario s = bundled("paper-task2-" + shape + "-robust.json");
+    QCOMPARE(s.integrator.maxStep, 0.5);  // the rows above are the file's step limit
     s.integrator.relTol = relTol;
+    s.integrator.maxStep = maxStep;
     Simulation robust(s, SetupMode::Batch);
     QCOMPARE(status(robust.run()), QString("ok"));
-    qInfo("%s at rel_tol %g: %ld steps", qPrintable(shape), relTol, robust.steps());
+    qInfo("%s at rel_tol %g, max_step %g s: %ld steps", qPrintable(shape), relTol, maxStep, robust.steps());
     QVERIFY2(robust.steps() < 50000, qPrintable(QString::number(robust.steps())));
     QVERIFY(robust.recording().samples.back().rmsError < 1e-6);
   }
