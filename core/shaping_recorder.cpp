@@ -18,7 +18,7 @@ namespace rheo {
 // test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
 // the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
-// closest feature changes within the step (as seen at the 13 exact points) gets its distance evaluated at
+// closest feature changes within the step (as seen at the 2 q + 3 exact points) gets its distance evaluated at
 // every sample instead; one that leaves its feature and comes back between two of those points is missed.
 namespace {
 constexpr double kRelativeForceTolerance = 1e-12;
@@ -121,12 +121,14 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
   sampleAccelerations_.resize(accelerationPolynomial_.rows());
   // A step long enough for many samples gets a fit (once, however many calls its samples come in).
   // It pays when the step holds at least twice as many samples as the fit evaluates exactly.
-  // The fit's degree must cover the squared positions (CVODE's order is at most 5: it always does).
-  if (fitAllowed_ && p.h > 2.0 * (StepFit::kPoints + StepFit::kChecks) * samplePeriod_ && p.tn != fitTn_ &&
-      2 * (powers - 1) <= StepFit::kDegree) {
+  // The fit's degree covers the squared positions: twice the step's order (Set 1's long steps are of
+  // order 3, so 9 exact evaluations instead of the 13 that order 5 needs; CVODE's order is at most 5).
+  const int degree = 2 * static_cast<int>(powers - 1);
+  if (fitAllowed_ && degree <= StepFit::kMaxDegree && p.tn != fitTn_ &&
+      p.h > 2.0 * (degree + 1 + StepFit::kChecks) * samplePeriod_) {
     fitTn_ = p.tn;
     fitUsed_ = false;  // until the fit is complete
-    fitUsed_ = fitStep(p);
+    fitUsed_ = fitStep(p, degree);
   }
   const bool fitted = fitAllowed_ && p.tn == fitTn_ && fitUsed_;
   for (const SampleTime& at : times) {
@@ -165,15 +167,15 @@ void ShapingRecorder::exactFields(const StiffIntegrator::LocalPolynomial& p, dou
   fieldsOf(rowValues_.data(), fields, feature);
 }
 
-bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p) {
-  fit_.reset(p.tn - p.h, p.tn, static_cast<int>(fields_.size()));
+bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p, int degree) {
+  fit_.reset(p.tn - p.h, p.tn, degree, static_cast<int>(fields_.size()));
   featureKept_.assign(mesh_.boundary.size(), 1);
   const auto compareFeatures = [this] {
     for (size_t b = 0; b < features_.size(); ++b)
       if (nodeFeatures_[b] != features_[b]) featureKept_[b] = 0;
   };
   double largestForce = 0.0;  // N, any component at any node
-  for (int j = 0; j < StepFit::kPoints; ++j) {
+  for (int j = 0; j < fit_.points(); ++j) {
     double* values = fit_.values(j);
     exactFields(p, fit_.node(j), values, j == 0 ? features_.data() : nodeFeatures_.data());
     if (j > 0) compareFeatures();

@@ -1,83 +1,106 @@
 #pragma once
 // Functions of time over one integrator step from their exact values at a few points: the polynomial
-// of degree 10 through them at the Chebyshev-Lobatto points of the step, evaluated in barycentric form
-// (stable, and exact at the points). The recorder takes the samples of a long step from it instead of
-// evaluating each one (core/shaping_recorder.h). A polynomial of degree <= 10 is reproduced to rounding;
-// any other function is tested at two checkPoint()s, which sample the error but cannot bound it.
+// of degree n <= 10 through them at the n + 1 Chebyshev-Lobatto points of the step, evaluated in
+// barycentric form (stable, and exact at the points). The recorder takes the samples of a long step from
+// it instead of evaluating each one (core/shaping_recorder.h), with n = 2 q for a step of CVODE's order q.
+// A polynomial of degree <= n is reproduced to rounding; any other function is tested at two
+// checkPoint()s, which sample the error but cannot bound it.
 #include <Eigen/Core>
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 namespace rheo {
 
 class StepFit {
 public:
-  static constexpr int kDegree = 10;  // 2 q for CVODE's highest order q = 5 (shaping_recorder.cpp)
-  static constexpr int kPoints = kDegree + 1;
+  static constexpr int kMaxDegree = 10;  // 2 q for CVODE's highest order q = 5 (shaping_recorder.cpp)
   static constexpr int kChecks = 2;
 
-  /// Nodes on [t0, t1] (s) for `fields` values each; the values are then set through values(j), and
-  /// finish() makes them ready for evaluate().
-  void reset(double t0, double t1, int fields) {
+  /// degree + 1 nodes on [t0, t1] (s) for `fields` values each, 2 <= degree <= kMaxDegree; the values are
+  /// then set through values(j), and finish() makes them ready for evaluate().
+  void reset(double t0, double t1, int degree, int fields) {
+    if (degree < 2 || degree > kMaxDegree) throw std::invalid_argument("StepFit: degree out of range");
+    degree_ = degree;
     fields_ = fields;
     mid_ = 0.5 * (t0 + t1);
     half_ = 0.5 * (t1 - t0);
-    for (int j = 0; j < kPoints; ++j) nodes_[j] = at(std::numbers::pi * j / kDegree);
-    values_.assign(static_cast<size_t>(kPoints) * static_cast<size_t>(fields), 0.0);
+    for (int j = 0; j <= degree_; ++j) nodes_[j] = at(std::numbers::pi * j / degree_);
+    values_.assign(static_cast<size_t>(points()) * static_cast<size_t>(fields), 0.0);
   }
+  int degree() const { return degree_; }
+  int points() const { return degree_ + 1; }
   /// Node j (s), from t1 down to t0.
   double node(int j) const { return nodes_[j]; }
   /// Between two nodes, one in each half of the step. The error of the interpolant of f is
-  /// f[nodes, t] w(t), and |w| ~ sin(theta) |sin(10 theta)| (t = mid + half cos theta) is largest
-  /// between the middle nodes and small near the ends; the checks lie between nodes 3 and 4 and between
-  /// nodes 6 and 7, where it is 0.89 of that, so that a function varying faster near either end is seen.
+  /// f[nodes, t] w(t), and |w| ~ sin(theta) |sin(n theta)| (t = mid + half cos theta) is largest
+  /// between the middle nodes and small near the ends. The checks lie two intervals from the middle on
+  /// each side (degree 10: between nodes 3 and 4 and between 6 and 7, where it is 0.89 of that), so that a
+  /// function varying faster near either end is seen.
   double checkPoint(int k) const {
     static_assert(kChecks == 2, "one check per half of the step");
-    const int j = k == 0 ? 3 : kDegree - 4;
-    return at(std::numbers::pi * (j + 0.5) / kDegree);
+    const int first = degree_ / 2 >= 2 ? degree_ / 2 - 2 : 0;
+    const int j = k == 0 ? first : degree_ - 1 - first;
+    return at(std::numbers::pi * (j + 0.5) / degree_);
   }
   double* values(int j) { return values_.data() + index(j, 0); }
   /// After the values of all nodes are set: stores them field by field for evaluate().
   void finish() {
     byField_.resize(values_.size());
-    for (int j = 0; j < kPoints; ++j)
+    const size_t n = static_cast<size_t>(points());
+    for (int j = 0; j < points(); ++j)
       for (int f = 0; f < fields_; ++f)
-        byField_[static_cast<size_t>(f) * kPoints + static_cast<size_t>(j)] = values_[index(j, f)];
+        byField_[static_cast<size_t>(f) * n + static_cast<size_t>(j)] = values_[index(j, f)];
   }
 
   /// All fields at t in [t0, t1] into out.
   void evaluate(double t, double* out) const {
-    double weight[kPoints];
+    double weight[kMaxDegree + 1];
     double total = 0.0;
-    for (int j = 0; j < kPoints; ++j) {
+    for (int j = 0; j <= degree_; ++j) {
       const double d = t - nodes_[j];
       if (d == 0.0) {  // on a node: its values, exactly
         for (int f = 0; f < fields_; ++f) out[f] = values_[index(j, f)];
         return;
       }
       // Barycentric weights of the Chebyshev-Lobatto points: (-1)^j, halved at both ends.
-      weight[j] = ((j % 2 == 0) ? 1.0 : -1.0) * ((j == 0 || j == kDegree) ? 0.5 : 1.0) / d;
+      weight[j] = ((j % 2 == 0) ? 1.0 : -1.0) * ((j == 0 || j == degree_) ? 0.5 : 1.0) / d;
       total += weight[j];
     }
-    for (double& w : weight) w /= total;
-    using Column = Eigen::Matrix<double, kPoints, 1>;  // fixed size: unrolled
-    const Eigen::Map<const Column> weights(weight);
-    for (int f = 0; f < fields_; ++f)
-      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f) * kPoints).dot(weights);
+    for (int j = 0; j <= degree_; ++j) weight[j] /= total;
+    switch (points()) {  // fixed sizes: unrolled sums
+      case 3: return sums<3>(weight, out);
+      case 4: return sums<4>(weight, out);
+      case 5: return sums<5>(weight, out);
+      case 6: return sums<6>(weight, out);
+      case 7: return sums<7>(weight, out);
+      case 8: return sums<8>(weight, out);
+      case 9: return sums<9>(weight, out);
+      case 10: return sums<10>(weight, out);
+      default: return sums<kMaxDegree + 1>(weight, out);
+    }
   }
 
 private:
+  template <int Points>
+  void sums(const double* weight, double* out) const {
+    using Column = Eigen::Matrix<double, Points, 1>;
+    const Eigen::Map<const Column> weights(weight);
+    for (int f = 0; f < fields_; ++f)
+      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f) * Points).dot(weights);
+  }
   double at(double angle) const { return mid_ + half_ * std::cos(angle); }
   size_t index(int node, int field) const {  // of a value in values_
     return static_cast<size_t>(node) * static_cast<size_t>(fields_) + static_cast<size_t>(field);
   }
+  int degree_ = kMaxDegree;
   int fields_ = 0;
-  double mid_ = 0.0, half_ = 0.0;  // s, the step's middle and half its length
-  double nodes_[kPoints] = {};     // s
-  std::vector<double> values_;     // node-major: values_[j * fields_ + f]
-  std::vector<double> byField_;    // field-major: byField_[f * kPoints + j]
+  double mid_ = 0.0, half_ = 0.0;          // s, the step's middle and half its length
+  double nodes_[kMaxDegree + 1] = {};      // s
+  std::vector<double> values_;             // node-major: values_[j * fields_ + f]
+  std::vector<double> byField_;            // field-major: byField_[f * points() + j]
 };
 
 }  // namespace rheo

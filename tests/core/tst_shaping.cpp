@@ -213,7 +213,7 @@ private slots:
     QVERIFY(batch.snapshot().nodes == run.snapshot().nodes);
   }
 
-  // A long step's samples come from a fit of degree 10 through exact values at 11 points of the step
+  // A long step's samples come from a fit of degree 2 q through exact values at 2 q + 1 points of the step
   // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
   // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
   // reproduces, and the forces, smooth, come out as close.
