@@ -32,9 +32,16 @@ rheo::MeshSpec discMesh(int nodes) {
 }
 
 // The batch path as rheoshape-cli runs it: the samples, no frames (SetupMode::Batch). One Set 1 run
-// records its frames too, as the GUI does (SetupMode::Run).
-void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode) {
-  const rheo::Scenario s = bundled(file);
+// records its frames too, as the GUI does (SetupMode::Run). relTol > 0 replaces the file's tolerances
+// (abs_tol relTol 1e-3 m, as toleranceAccuracy), maxStep > 0 its step limit (s).
+void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode, double relTol = 0.0,
+              double maxStep = 0.0) {
+  rheo::Scenario s = bundled(file);
+  if (relTol > 0.0) {
+    s.integrator.relTol = relTol;
+    s.integrator.absTolPosition = relTol * 1e-3;
+  }
+  if (maxStep > 0.0) s.integrator.maxStep = maxStep;
   long steps = 0;
   for (auto _ : state) {
     rheo::Simulation sim(s, mode);
@@ -47,6 +54,10 @@ void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode) {
 }
 constexpr rheo::SetupMode kBatch = rheo::SetupMode::Batch, kRun = rheo::SetupMode::Run;
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json", kBatch)
+    ->Unit(benchmark::kMillisecond);
+// The speed goal is set at its accuracy, the final boundary within 1e-6 m of a tight reference:
+// rel_tol 1e-3 with steps of up to 2 s is 3.2e-7 m off (toleranceAccuracy/3/2), the default 9.7e-9 m.
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_within_1um, "paper-set1-ellipse-n36.json", kBatch, 1e-3, 2.0)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_with_frames, "paper-set1-ellipse-n36.json",
                   rheo::SetupMode::Run)
@@ -109,10 +120,12 @@ void interactiveFrame(benchmark::State& state) {
 }
 BENCHMARK(interactiveFrame)->Unit(benchmark::kMicrosecond);
 
-// Final-shape error of a tolerance against a 1000x tighter reference, m (reported, not timed).
+// Final-shape error of a tolerance (rel_tol 10^-range(0)) against a rel_tol 1e-10 reference, m (reported,
+// not timed); range(1) > 0 is the step limit (s), else the scenario's 0.5 s.
 void toleranceAccuracy(benchmark::State& state) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
   const double relTol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  if (state.range(1) > 0) s.integrator.maxStep = static_cast<double>(state.range(1));
   rheo::Scenario ref = s;
   ref.integrator.relTol = 1e-10;
   ref.integrator.absTolPosition = 1e-13;
@@ -131,10 +144,14 @@ void toleranceAccuracy(benchmark::State& state) {
     for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
   }
   state.counters["rel_tol"] = relTol;
+  state.counters["max_step_s"] = s.integrator.maxStep;
   state.counters["final_error_m"] = worst;
   state.counters["steps"] = static_cast<double>(steps);
 }
-BENCHMARK(toleranceAccuracy)->DenseRange(2, 8)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(toleranceAccuracy)
+    ->ArgsProduct({benchmark::CreateDenseRange(2, 8, 1), {0, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -18,8 +18,8 @@ namespace rheo {
 // test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
 // the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
-// closest feature changes within the step (as seen at the 2 q + 3 exact points) gets its distance evaluated at
-// every sample instead; one that leaves its feature and comes back between two of those points is missed.
+// closest feature changes within the step (as seen at the 2 q + 3 exact points) gets its distance evaluated
+// at every sample instead; one that leaves its feature and comes back between two of those points is missed.
 namespace {
 constexpr double kRelativeForceTolerance = 1e-12;
 }  // namespace

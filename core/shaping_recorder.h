@@ -10,9 +10,9 @@
 //
 // A long step (after Set 1's first seconds, 0.5 s and 50 samples each) takes its samples from a fit
 // instead (core/step_fit.h): the sample's quantities exactly at 2 q + 1 points of a step of order q,
-// and the polynomial of degree 2 q through them at every sample. Why that is exact but for rounding, and where it
-// is not used, is in shaping_recorder.cpp. The environment variable RHEOSHAPE_EXACT_SAMPLES turns it off
-// (for comparisons).
+// and the polynomial of degree 2 q through them at every sample. Why that is exact but for rounding, and
+// where it is not used, is in shaping_recorder.cpp. The environment variable RHEOSHAPE_EXACT_SAMPLES turns it
+// off (for comparisons).
 #include "core/recording.h"
 #include "core/simulation.h"
 #include "core/step_fit.h"
@@ -65,9 +65,9 @@ private:
   void heldAccelerationsAt(double dt);  // heldAcceleration_ at t = tn + dt of the current step
   /// The fields at t within the step of p, evaluated exactly.
   void exactFields(const StiffIntegrator::LocalPolynomial& p, double t, double* fields, int* feature);
-  /// Fits the fields over the step of p with a polynomial of the given degree; false where the fit misses the exact forces at a check point by
-  /// more than kRelativeForceTolerance of the largest. A boundary node whose closest feature changes
-  /// within the step keeps exact squared distances (exactDistanceNodes_).
+  /// Fits the fields over the step of p with a polynomial of the given degree; false where the fit misses the
+  /// exact forces at a check point by more than kRelativeForceTolerance of the largest. A boundary node whose
+  /// closest feature changes within the step keeps exact squared distances (exactDistanceNodes_).
   bool fitStep(const StiffIntegrator::LocalPolynomial& p, int degree);
   /// Appends the sample; frameValues: all of the state's components in row order, for a frame.
   void record(double t, const double* fields, const std::array<double, 4>& pose, const double* frameValues);

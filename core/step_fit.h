@@ -97,10 +97,10 @@ private:
   }
   int degree_ = kMaxDegree;
   int fields_ = 0;
-  double mid_ = 0.0, half_ = 0.0;          // s, the step's middle and half its length
-  double nodes_[kMaxDegree + 1] = {};      // s
-  std::vector<double> values_;             // node-major: values_[j * fields_ + f]
-  std::vector<double> byField_;            // field-major: byField_[f * points() + j]
+  double mid_ = 0.0, half_ = 0.0;      // s, the step's middle and half its length
+  double nodes_[kMaxDegree + 1] = {};  // s
+  std::vector<double> values_;         // node-major: values_[j * fields_ + f]
+  std::vector<double> byField_;        // field-major: byField_[f * points() + j]
 };
 
 }  // namespace rheo

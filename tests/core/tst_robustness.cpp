@@ -77,7 +77,8 @@ private slots:
   // at the files' own tolerance. The whole run matters: CVODE's first step depends on the end time.
   // Longer steps (max_step_s 2 s, at the files' own tolerances): once a step of seconds fails its error test,
   // the restarted low-order steps must come down to the boundary layer's scale. With CVODE's default limit of
-  // 7 error test failures per step both runs stopped as diverged (t = 15.0 s and 22.0 s); the limit is now 20.
+  // 7 error test failures per step both runs stopped as diverged (t = 15.0 s and 22.0 s); the limit is
+  // now 20.
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");

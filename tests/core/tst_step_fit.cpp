@@ -16,7 +16,8 @@ namespace {
 
 // Fits f (two fields: f and 2 f) over [t0, t1] with the given degree; the worst error of the first field
 // at n points.
-double worstError(const std::function<double(double)>& f, double t0, double t1, int degree, int n, StepFit& fit) {
+double worstError(const std::function<double(double)>& f, double t0, double t1, int degree, int n,
+                  StepFit& fit) {
   fit.reset(t0, t1, degree, 2);
   for (int j = 0; j < fit.points(); ++j) {
     fit.values(j)[0] = f(fit.node(j));
@@ -94,7 +95,8 @@ private slots:
           return v;
         };
         const double error = worstError(p, t0, t1, fitDegree, 97, fit);
-        const QString what = QString("fit of degree %1, polynomial of degree %2: %3").arg(fitDegree).arg(degree).arg(error);
+        const QString what =
+            QString("fit of degree %1, polynomial of degree %2: %3").arg(fitDegree).arg(degree).arg(error);
         if (degree <= fitDegree)
           QVERIFY2(error < 1e-13, qPrintable(what));
         else
@@ -146,7 +148,7 @@ private slots:
     QVERIFY2(areaError < 1e-16, qPrintable(QString::number(areaError)));  // of 4e-3 m^2: rounding
     const double distanceError = worstError(squaredLineDistance, t0, t1, 2 * order, 101, fit);
     QVERIFY2(distanceError < 1e-17, qPrintable(QString::number(distanceError)));  // of ~1e-4 m^2
-    if (order == 1) return;  // no lower fit degree
+    if (order == 1) return;                                                       // no lower fit degree
     const double lowerAreaError = worstError(area, t0, t1, 2 * order - 2, 101, fit);
     const double lowerDistanceError = worstError(squaredLineDistance, t0, t1, 2 * order - 2, 101, fit);
     QVERIFY2(lowerAreaError > 1e-12 && lowerDistanceError > 1e-12,
@@ -161,8 +163,8 @@ private slots:
     const double relax =
         worstError([](double t) { return 3.0 * std::exp(-t / 16.0); }, 10.0, 10.5, degree, 101, fit);
     QVERIFY2(relax < 1e-15, qPrintable(QString::number(relax)));
-    const double ratio =
-        worstError([](double t) { return 1.0 / std::hypot(0.007 + 1e-4 * t, 0.003); }, 4.0, 4.5, degree, 101, fit);
+    const double ratio = worstError([](double t) { return 1.0 / std::hypot(0.007 + 1e-4 * t, 0.003); }, 4.0,
+                                    4.5, degree, 101, fit);
     QVERIFY2(ratio < 1e-12, qPrintable(QString::number(ratio)));
   }
 
