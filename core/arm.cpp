@@ -60,17 +60,8 @@ TwoLinkArm::Vec2 TwoLinkArm::endEffector(const Vec2& q) const {
   return elbow(q) + params_.l2 * Vec2(std::cos(q12), std::sin(q12));
 }
 
-TwoLinkArm::Mat2 TwoLinkArm::jacobian(const Vec2& q) const {
-  const double l1 = params_.l1;
-  const double l2 = params_.l2;
-  const double c1 = std::cos(q(0));
-  const double s1 = std::sin(q(0));
-  const double c12 = std::cos(q(0) + q(1));
-  const double s12 = std::sin(q(0) + q(1));
-  Mat2 J;
-  J << -l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12;
-  return J;
-}
+// J, M and C from the terms the dynamics use (terms(q)), so that the tests of these check that code.
+TwoLinkArm::Mat2 TwoLinkArm::jacobian(const Vec2& q) const { return terms(q).J; }
 
 TwoLinkArm::Mat2 TwoLinkArm::jacobianDot(const Vec2& q, const Vec2& qd) const {
   const double l1 = params_.l1;
@@ -86,22 +77,12 @@ TwoLinkArm::Mat2 TwoLinkArm::jacobianDot(const Vec2& q, const Vec2& qd) const {
   return Jd;
 }
 
-TwoLinkArm::Mat2 TwoLinkArm::massMatrix(const Vec2& q) const {
-  const ArmParameters& p = params_;
-  const double c2 = std::cos(q(1));
-  const double m11 =
-      p.m1 * p.lc1 * p.lc1 + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2 + 2.0 * p.l1 * p.lc2 * c2) + p.I1 + p.I2;
-  const double m12 = p.m2 * (p.lc2 * p.lc2 + p.l1 * p.lc2 * c2) + p.I2;
-  const double m22 = p.m2 * p.lc2 * p.lc2 + p.I2;
-  Mat2 M;
-  M << m11, m12, m12, m22;
-  return M;
-}
+TwoLinkArm::Mat2 TwoLinkArm::massMatrix(const Vec2& q) const { return terms(q).M; }
 
 TwoLinkArm::Mat2 TwoLinkArm::coriolis(const Vec2& q, const Vec2& qd) const {
   // Christoffel-symbol form: the one choice of C for which Mdot - 2C is skew-symmetric, which is what
   // the passivity-based arguments of the controllers rely on.
-  const double h = -params_.m2 * params_.l1 * params_.lc2 * std::sin(q(1));
+  const double h = terms(q).h;
   Mat2 C;
   C << h * qd(1), h * (qd(0) + qd(1)), -h * qd(0), 0.0;
   return C;
