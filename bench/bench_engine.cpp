@@ -125,12 +125,12 @@ BENCHMARK(interactiveFrame)->Unit(benchmark::kMicrosecond);
 void toleranceAccuracy(benchmark::State& state) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
   const double relTol = std::pow(10.0, -static_cast<double>(state.range(0)));
-  if (state.range(1) > 0) s.integrator.maxStep = static_cast<double>(state.range(1));
-  rheo::Scenario ref = s;
+  rheo::Scenario ref = s;  // at the scenario's step limit for both columns
   ref.integrator.relTol = 1e-10;
   ref.integrator.absTolPosition = 1e-13;
   rheo::Simulation reference(ref, kBatch);
   reference.run();
+  if (state.range(1) > 0) s.integrator.maxStep = static_cast<double>(state.range(1));
   double worst = 0.0;
   long steps = 0;
   for (auto _ : state) {

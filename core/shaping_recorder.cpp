@@ -14,12 +14,13 @@ namespace rheo {
 
 // How far a step's fit may miss the exact contact forces at its check points, relative to the largest
 // force at its nodes. The forces are smooth over a long step, not polynomial: where the fit passes, it
-// meets them to rounding (2e-15 N on forces of up to 30 N over the paper's runs). The other fields need no
-// test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
+// meets them to 5.8e-15 of the largest force at most over the paper's runs (2.6e-13 N). The other fields need
+// no test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
 // the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
-// closest feature changes within the step (as seen at the 2 q + 3 exact points) gets its distance evaluated
-// at every sample instead; one that leaves its feature and comes back between two of those points is missed.
+// closest feature changes within the step (as seen at the fit's n + 3 exact points) gets its distance
+// evaluated at every sample instead; one that leaves its feature and comes back between two of those points
+// is missed.
 namespace {
 constexpr double kRelativeForceTolerance = 1e-12;
 }  // namespace
@@ -123,12 +124,18 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
   // It pays when the step holds at least twice as many samples as the fit evaluates exactly.
   // The fit's degree covers the squared positions: twice the step's order (Set 1's long steps are of
   // order 3, so 9 exact evaluations instead of the 13 that order 5 needs; CVODE's order is at most 5).
+  // The forces are not polynomial: where that degree misses them (order 1 and 2 steps, mostly), degree
+  // 10 is tried before every sample is evaluated exactly.
+  const auto worthFitting = [&](int degree) {
+    return p.h > 2.0 * (degree + 1 + StepFit::kChecks) * samplePeriod_;
+  };
   const int degree = 2 * static_cast<int>(powers - 1);
-  if (fitAllowed_ && degree <= StepFit::kMaxDegree && p.tn != fitTn_ &&
-      p.h > 2.0 * (degree + 1 + StepFit::kChecks) * samplePeriod_) {
+  if (fitAllowed_ && degree <= StepFit::kMaxDegree && p.tn != fitTn_ && worthFitting(degree)) {
     fitTn_ = p.tn;
     fitUsed_ = false;  // until the fit is complete
     fitUsed_ = fitStep(p, degree);
+    if (!fitUsed_ && degree < StepFit::kMaxDegree && worthFitting(StepFit::kMaxDegree))
+      fitUsed_ = fitStep(p, StepFit::kMaxDegree);
   }
   const bool fitted = fitAllowed_ && p.tn == fitTn_ && fitUsed_;
   for (const SampleTime& at : times) {

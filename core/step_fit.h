@@ -7,6 +7,7 @@
 // checkPoint()s, which sample the error but cannot bound it.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -34,14 +35,15 @@ public:
   int points() const { return degree_ + 1; }
   /// Node j (s), from t1 down to t0.
   double node(int j) const { return nodes_[j]; }
-  /// Between two nodes, one in each half of the step. The error of the interpolant of f is
+  /// Between two nodes, one in each half of the step, mirror images. The error of the interpolant of f is
   /// f[nodes, t] w(t), and |w| ~ sin(theta) |sin(n theta)| (t = mid + half cos theta) is largest
-  /// between the middle nodes and small near the ends. The checks lie two intervals from the middle on
-  /// each side (degree 10: between nodes 3 and 4 and between 6 and 7, where it is 0.89 of that), so that a
-  /// function varying faster near either end is seen.
+  /// between the middle nodes and small near the ends. The first check lies between nodes j and j + 1,
+  /// j = max(n/2 - 2, n/4): degree 10 between 3 and 4 (and 6 and 7), 8: 2 and 3, 6: 1 and 2, 4: 1 and 2,
+  /// 2: 0 and 1. There sin(theta) is 0.89, 0.92, 0.71, 0.92 and 0.71; off the middle intervals (for
+  /// n >= 6), so that a function varying faster near either end is seen too.
   double checkPoint(int k) const {
     static_assert(kChecks == 2, "one check per half of the step");
-    const int first = degree_ / 2 >= 2 ? degree_ / 2 - 2 : 0;
+    const int first = std::max(degree_ / 2 - 2, degree_ / 4);
     const int j = k == 0 ? first : degree_ - 1 - first;
     return at(std::numbers::pi * (j + 0.5) / degree_);
   }

@@ -162,9 +162,10 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // detection CVODE stays at high order and shrinks the step to ~1e-7 s instead (Task 2 square,
       // robust: 773 000 steps for the first 0.05 s, 3 500 with it). Set 1 took 368 steps without, 369 with.
       CVodeSetStabLimDet(im.mem, SUNTRUE) != CV_SUCCESS ||
-      // A step of seconds that fails its error test in the robust loop's stiff final approach is cut
-      // 10x per failure from the third on, at order 1, until it resolves the boundary layer: 7 failures
-      // (CVODE's default) stopped Task 2's robust runs at max_step 2 s as diverged (tst_robustness).
+      // A step of seconds that fails its error test in the robust loop's stiff final approach must come
+      // down to the boundary layer's scale. CVODE cuts it by the error estimate (to at most 0.2x from the
+      // second failure), and from the fourth failure 10x each time with the order lowered towards 1:
+      // 7 failures (its default) stopped Task 2's robust runs at max_step 2 s as diverged (tst_robustness).
       CVodeSetMaxErrTestFails(im.mem, 20) != CV_SUCCESS)
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }

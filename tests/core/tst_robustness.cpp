@@ -94,7 +94,8 @@ private slots:
     QFETCH(double, relTol);
     QFETCH(double, maxStep);
     Scenario s = bundled("paper-task2-" + shape + "-robust.json");
-    QCOMPARE(s.integrator.maxStep, 0.5);  // the rows above are the file's step limit
+    QCOMPARE(s.integrator.maxStep, 0.5);  // the rows above: the files' step limit ...
+    QCOMPARE(s.integrator.relTol, 1e-6);  // ... and tolerance are these
     s.integrator.relTol = relTol;
     s.integrator.maxStep = maxStep;
     Simulation robust(s, SetupMode::Batch);

@@ -217,14 +217,25 @@ private slots:
   // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
   // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
   // reproduces, and the forces, smooth, come out as close.
+  // At rel_tol 1e-3 most long steps are of order 1, whose degree-2 fits miss the forces; their second fit,
+  // of degree 10, must be used (without it, 4 210 of the 6 001 samples came from fits; with it 5 893).
   void fittedSamplesAreTheExactOnes_data() {
     QTest::addColumn<QString>("file");
-    QTest::newRow("Set 1 ellipse n36") << "paper-set1-ellipse-n36.json";
-    QTest::newRow("Set 1 square n12") << "paper-set1-square-n12.json";
+    QTest::addColumn<double>("relTol");  // 0: the file's
+    QTest::addColumn<double>("fittedShare");
+    QTest::newRow("Set 1 ellipse n36") << "paper-set1-ellipse-n36.json" << 0.0 << 0.5;
+    QTest::newRow("Set 1 square n12") << "paper-set1-square-n12.json" << 0.0 << 0.5;
+    QTest::newRow("Set 1 ellipse n36, rel_tol 1e-3") << "paper-set1-ellipse-n36.json" << 1e-3 << 0.9;
   }
   void fittedSamplesAreTheExactOnes() {
     QFETCH(QString, file);
-    const Scenario scenario = bundled(file);
+    QFETCH(double, relTol);
+    QFETCH(double, fittedShare);
+    Scenario scenario = bundled(file);
+    if (relTol > 0.0) {
+      scenario.integrator.relTol = relTol;
+      scenario.integrator.absTolPosition = relTol * 1e-3;
+    }
     qputenv("RHEOSHAPE_EXACT_SAMPLES", "1");
     Simulation exact(scenario, SetupMode::Batch);
     qunsetenv("RHEOSHAPE_EXACT_SAMPLES");
@@ -258,7 +269,8 @@ private slots:
     // Rounding, with a margin: the fit's own test admits forces 1e-12 of the largest off at its checks.
     QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 1e-15 && force <= 1e-13 * largestForce,
              qPrintable(worst));
-    QVERIFY2(differing > a.size() / 2, "most samples of these runs lie in long steps: the fit must be used");
+    QVERIFY2(static_cast<double>(differing) > fittedShare * static_cast<double>(a.size()),
+             "most samples of these runs lie in long steps: the fit must be used");
   }
 
 private:

@@ -35,11 +35,11 @@ double worstError(const std::function<double(double)>& f, double t0, double t1, 
   return worst;
 }
 
-// Degree 10 (order-5 steps) and 6 (order 3, Set 1's long steps).
-void twoDegrees() {
+// The degrees the recorder uses: 2 q for CVODE's orders q = 1 ... 5 (Set 1's long steps: 3).
+void fitDegrees() {
   QTest::addColumn<int>("degree");
-  QTest::newRow("degree 10") << 10;
-  QTest::newRow("degree 6") << 6;
+  for (int degree = StepFit::kMaxDegree; degree >= 2; degree -= 2)
+    QTest::newRow(qPrintable(QString("degree %1").arg(degree))) << degree;
 }
 
 }  // namespace
@@ -51,7 +51,9 @@ private slots:
     QTest::addColumn<int>("degree");
     QTest::addColumn<int>("check");  // the first check lies between nodes check and check + 1
     QTest::newRow("degree 10") << 10 << 3;
+    QTest::newRow("degree 8") << 8 << 2;
     QTest::newRow("degree 6") << 6 << 1;
+    QTest::newRow("degree 4") << 4 << 1;
     QTest::newRow("degree 2") << 2 << 0;
   }
   void nodesSpanTheStepAndTheChecksLieBetweenThem() {
@@ -155,7 +157,14 @@ private slots:
              qPrintable(QString("%1 %2").arg(lowerAreaError).arg(lowerDistanceError)));
   }
 
-  void approximatesASmoothFunctionToRounding_data() { twoDegrees(); }
+  // Degrees 6 to 10 (orders 3 to 5). Lower ones miss the relaxation by up to 4e-7 over 0.5 s: the
+  // recorder's check of the forces decides there.
+  void approximatesASmoothFunctionToRounding_data() {
+    QTest::addColumn<int>("degree");
+    QTest::newRow("degree 10") << 10;
+    QTest::newRow("degree 8") << 8;
+    QTest::newRow("degree 6") << 6;
+  }
   void approximatesASmoothFunctionToRounding() {
     QFETCH(int, degree);
     // A relaxation with the dough's 16 s time constant over a 0.5 s step, and a force-like ratio.
@@ -168,7 +177,7 @@ private slots:
     QVERIFY2(ratio < 1e-12, qPrintable(QString::number(ratio)));
   }
 
-  void valuesAtTheNodesAreExact_data() { twoDegrees(); }
+  void valuesAtTheNodesAreExact_data() { fitDegrees(); }
   void valuesAtTheNodesAreExact() {
     QFETCH(int, degree);
     StepFit fit;
@@ -182,7 +191,7 @@ private slots:
     }
   }
 
-  void checkPointsSeeAKink_data() { twoDegrees(); }
+  void checkPointsSeeAKink_data() { fitDegrees(); }
   void checkPointsSeeAKink() {
     QFETCH(int, degree);
     // |t - c| inside the step: the interpolant misses it by far more than rounding at its check points,
