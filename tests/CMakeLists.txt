@@ -20,8 +20,10 @@ endfunction()
 # test of that kind: parsing <QtTest> (and Qt Widgets) took 3-5 s of each test's 6-16 s compile, over 28
 # tests and two CI builds. Only third-party headers go in, so editing core/ does not rebuild them.
 # -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON builds without them, which shows a missing include.
+# The anchor's own source is empty: it exists to build the header.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp CONTENT "// builds the tests' precompiled header\n")
 function(rheoshape_test_pch anchor libs)
-  add_library(${anchor} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch_anchor.cpp)
+  add_library(${anchor} OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_anchor.cpp)
   set_target_properties(${anchor} PROPERTIES AUTOMOC OFF)
   rheoshape_test_flags(${anchor} "${libs}")
   target_precompile_headers(${anchor} PRIVATE ${ARGN})
