@@ -31,7 +31,6 @@ public:
     for (int j = 0; j <= degree_; ++j) nodes_[j] = at(std::numbers::pi * j / degree_);
     values_.assign(static_cast<size_t>(points()) * static_cast<size_t>(fields), 0.0);
   }
-  int degree() const { return degree_; }
   int points() const { return degree_ + 1; }
   /// Node j (s), from t1 down to t0.
   double node(int j) const { return nodes_[j]; }
@@ -39,7 +38,7 @@ public:
   /// f[nodes, t] w(t), and |w| ~ sin(theta) |sin(n theta)| (t = mid + half cos theta) is largest
   /// between the middle nodes and small near the ends. The first check lies between nodes j and j + 1,
   /// j = max(n/2 - 2, n/4): degree 10 between 3 and 4 (and 6 and 7), 8: 2 and 3, 6: 1 and 2, 4: 1 and 2,
-  /// 2: 0 and 1. There sin(theta) is 0.89, 0.92, 0.71, 0.92 and 0.71; off the middle intervals (for
+  /// 2: 0 and 1. There sin(theta) is 0.89, 0.83, 0.71, 0.92 and 0.71; off the middle intervals (for
   /// n >= 6), so that a function varying faster near either end is seen too.
   double checkPoint(int k) const {
     static_assert(kChecks == 2, "one check per half of the step");

@@ -217,8 +217,9 @@ private slots:
   // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
   // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
   // reproduces, and the forces, smooth, come out as close.
-  // At rel_tol 1e-3 most long steps are of order 1, whose degree-2 fits miss the forces; their second fit,
-  // of degree 10, must be used (without it, 4 210 of the 6 001 samples came from fits; with it 5 893).
+  // At rel_tol 1e-3 most long steps are of order 1, and 33 of their 116 degree-2 fits miss the forces; the
+  // second fit of those, of degree 10, must be used (without it 4 210 of the 6 001 samples came from fits,
+  // with it 5 893).
   void fittedSamplesAreTheExactOnes_data() {
     QTest::addColumn<QString>("file");
     QTest::addColumn<double>("relTol");  // 0: the file's
