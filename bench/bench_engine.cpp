@@ -31,16 +31,19 @@ rheo::MeshSpec discMesh(int nodes) {
   return m;
 }
 
+// A tolerance as toleranceAccuracy and the speed goal vary it: rel_tol, and abs_tol 1e-3 of it (m).
+void setTolerance(rheo::Scenario& s, double relTol) {
+  s.integrator.relTol = relTol;
+  s.integrator.absTolPosition = relTol * 1e-3;
+}
+
 // The batch path as rheoshape-cli runs it: the samples, no frames (SetupMode::Batch). One Set 1 run
 // records its frames too, as the GUI does (SetupMode::Run). relTol > 0 replaces the file's tolerances
-// (abs_tol relTol 1e-3 m, as toleranceAccuracy), maxStep > 0 its step limit (s).
+// (setTolerance), maxStep > 0 its step limit (s).
 void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode, double relTol = 0.0,
               double maxStep = 0.0) {
   rheo::Scenario s = bundled(file);
-  if (relTol > 0.0) {
-    s.integrator.relTol = relTol;
-    s.integrator.absTolPosition = relTol * 1e-3;
-  }
+  if (relTol > 0.0) setTolerance(s, relTol);
   if (maxStep > 0.0) s.integrator.maxStep = maxStep;
   long steps = 0;
   for (auto _ : state) {
@@ -134,8 +137,7 @@ void toleranceAccuracy(benchmark::State& state) {
   double worst = 0.0;
   long steps = 0;
   for (auto _ : state) {
-    s.integrator.relTol = relTol;
-    s.integrator.absTolPosition = relTol * 1e-3;
+    setTolerance(s, relTol);
     rheo::Simulation sim(s, kBatch);
     sim.run();
     steps = sim.steps();
