@@ -181,12 +181,21 @@ bool ReducedNewtonSolver::factorK() {
     return klu_rgrowth(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
            klu.common.rgrowth >= minGrowth;
   };
-  // Refactor with the old pivot order while gamma stays within a factor of 10 of the gamma that order
-  // was chosen for (K ~ I for tiny gamma, so its pivots say little about K at large gamma).
-  if (klu.numeric && gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_ &&
+  // Refactor with the old pivot order while its factors stay sound. Within a factor of 10 of the gamma
+  // it was chosen or last checked at, the condition estimate is the test; farther (K ~ I at tiny gamma, so
+  // its pivots may say little about K at large gamma) the pivot growth is checked too. The diagonal pivots
+  // of the first, tiny gamma held at every later gamma of the paper's runs: Set 1 factors once from
+  // scratch instead of 7 times, Task 2 robust once instead of 32-46, with the same results to the bit
+  // (KLU picks those pivots again when it starts afresh). A refactor costs half a factorisation.
+  if (klu.numeric &&
       klu_refactor(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
-      conditioned())
-    return true;
+      conditioned()) {
+    if (gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_) return true;
+    if (lowGrowth()) {
+      pivotGamma_ = gamma_;
+      return true;
+    }
+  }
   if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
   // From scratch: KLU's default pivoting first (it prefers the diagonal, which keeps the fill low), plain
   // partial pivoting when that grows the pivots (the robust loop's K, whose held-node rows carry gains

@@ -78,7 +78,7 @@ private:
   bool hasJacobian_ = false;
   bool factored_ = false;  // the factors are those of the last Jacobian at gamma_
   double gamma_ = 0.0;
-  double pivotGamma_ = 0.0;       // the gamma of the last factorisation from scratch
+  double pivotGamma_ = 0.0;       // the gamma the pivot order was chosen or last checked at
   bool partialPivoting_ = false;  // KLU's diagonal preference grew the pivots once: not used again
   std::vector<double> dInv_;      // 1 / (1 - gamma J_ss,kk)
   std::vector<double> msvValue_;  // gamma J_sx + J_sv, merged per row
