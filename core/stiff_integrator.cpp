@@ -166,7 +166,15 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // down to the boundary layer's scale. CVODE cuts it by the error estimate (to at most 0.2x from the
       // second failure), and from the fourth failure 10x each time with the order lowered towards 1:
       // 7 failures (its default) stopped Task 2's robust runs at max_step 2 s as diverged (tst_robustness).
-      CVodeSetMaxErrTestFails(im.mem, 20) != CV_SUCCESS)
+      CVodeSetMaxErrTestFails(im.mem, 20) != CV_SUCCESS ||
+      // Newton iterations stop when their estimated error is below this fraction of the error test's
+      // tolerance (CVODE's default is 0.1). At 0.1 the iteration error left in the robust loop's high-gain
+      // boundary layer fed the local error estimate: the step stalled at a constant h with the estimate
+      // near 0.3 (Task 2 square robust at rel_tol 1.5e-5 with another summation order in the reduced
+      // solve: 564 000 steps for the first second), and Task 2's step counts jumped with the tolerance
+      // (2 970 - 36 854 over rel_tol 1e-6 - 3e-5). At 0.01 they run 1 500 - 2 350, and the iterations
+      // a step costs more are fewer steps: Set 1 ellipse 369 -> 307 steps (docs/performance.md).
+      CVodeSetNonlinConvCoef(im.mem, 0.01) != CV_SUCCESS)
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }
 

@@ -79,13 +79,17 @@ private slots:
   // the restarted low-order steps must come down to the boundary layer's scale. With CVODE's default limit of
   // 7 error test failures per step both runs stopped as diverged (t = 15.0 s and 22.0 s); the limit is
   // now 20.
+  // The step counts: with CVODE's default Newton convergence coefficient (0.1) the iteration error fed the
+  // local error estimate in the boundary layer, and the counts jumped with the tolerance: 5 669 for the
+  // square at 2e-5, 36 854 for the ellipse at 2e-5, where they are 1 500 - 2 500 at the engine's 0.01.
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");
     QTest::addColumn<double>("maxStep");
     QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6 << 0.5;
-    // 5 669 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
+    // 1 871 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
     QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5 << 0.5;
+    QTest::newRow("ellipse, rel_tol 2e-5") << "ellipse" << 2e-5 << 0.5;
     QTest::newRow("ellipse, max_step 2 s") << "ellipse" << 1e-6 << 2.0;
     QTest::newRow("square, max_step 2 s") << "square" << 1e-6 << 2.0;
   }
@@ -101,7 +105,7 @@ private slots:
     Simulation robust(s, SetupMode::Batch);
     QCOMPARE(status(robust.run()), QString("ok"));
     qInfo("%s at rel_tol %g, max_step %g s: %ld steps", qPrintable(shape), relTol, maxStep, robust.steps());
-    QVERIFY2(robust.steps() < 50000, qPrintable(QString::number(robust.steps())));
+    QVERIFY2(robust.steps() < 5000, qPrintable(QString::number(robust.steps())));
     QVERIFY(robust.recording().samples.back().rmsError < 1e-6);
   }
 };
