@@ -113,6 +113,28 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
       for (int jj = s.msvBegin; jj < s.msvEnd; ++jj) kOfCoupling_.push_back(kPosition(v.row, msv_[jj].col));
   }
 
+  // CSR orders of J_vx and J_vs for the solve (rows: velocities; columns: positions, internal states).
+  const auto byRow = [n = n_](const std::vector<Entry>& entries, std::vector<int>& start,
+                              std::vector<int>& column, std::vector<std::int64_t>& at) {
+    start.assign(n + 1, 0);
+    for (const Entry& e : entries) ++start[e.row + 1];
+    for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+    column.assign(entries.size(), 0);
+    at.assign(entries.size(), 0);
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (const Entry& e : entries) {
+      const int q = next[e.row]++;
+      column[q] = e.col;
+      at[q] = e.a;
+    }
+  };
+  byRow(vx_, vxRowStart_, vxCol_, vxAt_);
+  byRow(vs_, vsRowStart_, vsState_, vsAt_);
+  vxRowValue_.assign(vxAt_.size(), 0.0);
+  vsRowValue_.assign(vsAt_.size(), 0.0);
+  sxValue_.assign(msv_.size(), 0.0);
+  w_.assign(m, 0.0);
+
   Klu& klu = *klu_;
   if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
   if (klu.symbolic) klu_free_symbolic(&klu.symbolic, &klu.common);
@@ -136,6 +158,9 @@ bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
     if (j_[p] != 1.0) return false;
   for (std::int64_t p : mustBeZero_)
     if (j_[p] != 0.0) return false;
+  for (size_t q = 0; q < vxAt_.size(); ++q) vxRowValue_[q] = j_[vxAt_[q]];
+  for (size_t q = 0; q < vsAt_.size(); ++q) vsRowValue_[q] = j_[vsAt_[q]];
+  for (size_t jj = 0; jj < msv_.size(); ++jj) sxValue_[jj] = msv_[jj].sx >= 0 ? j_[msv_[jj].sx] : 0.0;
   hasJacobian_ = true;
   return true;
 }
@@ -218,18 +243,18 @@ void ReducedNewtonSolver::solve(double* r) const {
   double* rx = r;
   double* rv = r + n;
   double* rs = r + 2 * n;
-  // t = r_s + gamma J_sx r_x;  rhs = r_v + gamma J_vx r_x + gamma J_vs D^-1 t
+  // t = r_s + gamma J_sx r_x;  rhs = r_v + gamma J_vx r_x + J_vs w,  w = gamma D^-1 t
   for (size_t k = 0; k < states_.size(); ++k) {
     double sum = 0.0;
-    for (int jj = states_[k].msvBegin; jj < states_[k].msvEnd; ++jj)
-      if (msv_[jj].sx >= 0) sum += j_[msv_[jj].sx] * rx[msv_[jj].col];
+    for (int jj = states_[k].msvBegin; jj < states_[k].msvEnd; ++jj) sum += sxValue_[jj] * rx[msv_[jj].col];
     t_[k] = rs[k] + gamma * sum;
+    w_[k] = gamma * dInv_[k] * t_[k];
   }
-  std::copy(rv, rv + n, dv_.begin());
-  for (const Entry& e : vx_) dv_[e.row] += gamma * j_[e.a] * rx[e.col];
-  for (size_t k = 0; k < states_.size(); ++k) {
-    const double w = gamma * dInv_[k] * t_[k];
-    for (int ii = states_[k].begin; ii < states_[k].end; ++ii) dv_[vs_[ii].row] += j_[vs_[ii].a] * w;
+  for (int i = 0; i < n; ++i) {
+    double vx = 0.0, vs = 0.0;
+    for (int q = vxRowStart_[i]; q < vxRowStart_[i + 1]; ++q) vx += vxRowValue_[q] * rx[vxCol_[q]];
+    for (int q = vsRowStart_[i]; q < vsRowStart_[i + 1]; ++q) vs += vsRowValue_[q] * w_[vsState_[q]];
+    dv_[i] = rv[i] + gamma * vx + vs;
   }
   klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);
   // d_s = D^-1 (t + gamma (gamma J_sx + J_sv) d_v);  d_x = r_x + gamma d_v

@@ -80,8 +80,14 @@ private:
   double gamma_ = 0.0;
   double pivotGamma_ = 0.0;       // the gamma the pivot order was chosen or last checked at
   bool partialPivoting_ = false;  // KLU's diagonal preference grew the pivots once: not used again
-  std::vector<double> dInv_;      // 1 / (1 - gamma J_ss,kk)
-  std::vector<double> msvValue_;  // gamma J_sx + J_sv, merged per row
+  // The solve's sums row by row, their values copied out of J at each Jacobian: J_vx r_x (CSR), J_vs w
+  // (CSR over the velocity rows) and J_sx r_x (one value per merged entry of msv_, 0 where J_sx has none).
+  std::vector<int> vxRowStart_, vxCol_, vsRowStart_, vsState_;
+  std::vector<std::int64_t> vxAt_, vsAt_;  // positions in J, in CSR order
+  std::vector<double> vxRowValue_, vsRowValue_, sxValue_;
+  mutable std::vector<double> w_;  // gamma D^-1 t, per internal state
+  std::vector<double> dInv_;       // 1 / (1 - gamma J_ss,kk)
+  std::vector<double> msvValue_;   // gamma J_sx + J_sv, merged per row
   mutable std::vector<double> t_, dv_;
 };
 
