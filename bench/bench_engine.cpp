@@ -59,8 +59,8 @@ constexpr rheo::SetupMode kBatch = rheo::SetupMode::Batch, kRun = rheo::SetupMod
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s, "paper-set1-ellipse-n36.json", kBatch)
     ->Unit(benchmark::kMillisecond);
 // The speed goal is set at its accuracy, the final boundary within 1e-6 m of a tight reference:
-// rel_tol 1e-3 with steps of up to 2 s is 3.2e-7 m off (toleranceAccuracy/3/2), the default 9.7e-9 m.
-BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_within_1um, "paper-set1-ellipse-n36.json", kBatch, 1e-3, 2.0)
+// rel_tol 2e-3 is the loosest that stays within it (toleranceAccuracy/2/3/0; 3e-3 is over).
+BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_within_1um, "paper-set1-ellipse-n36.json", kBatch, 2e-3)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(wholeRun, set1_ellipse_n36_60s_with_frames, "paper-set1-ellipse-n36.json",
                   rheo::SetupMode::Run)
@@ -123,17 +123,19 @@ void interactiveFrame(benchmark::State& state) {
 }
 BENCHMARK(interactiveFrame)->Unit(benchmark::kMicrosecond);
 
-// Final-shape error of a tolerance (rel_tol 10^-range(0)) against a rel_tol 1e-10 reference, m (reported,
-// not timed); range(1) > 0 is the step limit (s), else the scenario's 0.5 s.
+// Final-shape error of a tolerance against a rel_tol 1e-10 reference at the scenario's step limit, m
+// (reported, not timed).
 void toleranceAccuracy(benchmark::State& state) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
-  const double relTol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  // Arguments: rel_tol = range(0) x 10^-range(1); range(2) > 0 sets the step limit in tenths of a second.
+  const double relTol =
+      static_cast<double>(state.range(0)) * std::pow(10.0, -static_cast<double>(state.range(1)));
   rheo::Scenario ref = s;  // at the scenario's step limit for both columns
   ref.integrator.relTol = 1e-10;
   ref.integrator.absTolPosition = 1e-13;
   rheo::Simulation reference(ref, kBatch);
   reference.run();
-  if (state.range(1) > 0) s.integrator.maxStep = static_cast<double>(state.range(1));
+  if (state.range(2) > 0) s.integrator.maxStep = 0.1 * static_cast<double>(state.range(2));
   double worst = 0.0;
   long steps = 0;
   for (auto _ : state) {
@@ -150,8 +152,13 @@ void toleranceAccuracy(benchmark::State& state) {
   state.counters["final_error_m"] = worst;
   state.counters["steps"] = static_cast<double>(steps);
 }
+// Decades at the scenario's step limit (2 s) and at 0.5 s (the default of sessions 1-8), and the loose end
+// near the 1e-6 m in finer steps.
 BENCHMARK(toleranceAccuracy)
-    ->ArgsProduct({benchmark::CreateDenseRange(2, 8, 1), {0, 2}})
+    ->ArgsProduct({{1}, benchmark::CreateDenseRange(2, 8, 1), {0, 5}})
+    ->Args({2, 3, 0})
+    ->Args({3, 3, 0})
+    ->Args({5, 3, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

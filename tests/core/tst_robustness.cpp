@@ -75,30 +75,32 @@ private slots:
   // norms were made smooth there, the ellipse run failed CVODE's error test (t = 15.8 s at rel_tol 3e-6,
   // 12.5 s at 9e-6) and the square run took 304 000 steps at 9e-6; any round-off change could do the same
   // at the files' own tolerance. The whole run matters: CVODE's first step depends on the end time.
-  // Longer steps (max_step_s 2 s, at the files' own tolerances): once a step of seconds fails its error test,
+  // Longer steps (max_step_s 2 s, the default since session 9): once a step of seconds fails its error test,
   // the restarted low-order steps must come down to the boundary layer's scale. With CVODE's default limit of
   // 7 error test failures per step both runs stopped as diverged (t = 15.0 s and 22.0 s); the limit is
   // now 20.
   // The step counts: with CVODE's default Newton convergence coefficient (0.1) the iteration error fed the
   // local error estimate in the boundary layer, and the counts jumped with the tolerance: 5 669 for the
-  // square at 2e-5, 36 854 for the ellipse at 2e-5, where they are 1 500 - 2 500 at the engine's 0.01.
+  // square at 2e-5, 36 854 for the ellipse at 2e-5 (max_step 0.5 s; 5 446 and 36 611 at 2 s), where they are
+  // 1 500 - 2 500 at the engine's 0.01. The shorter step limit is the one of sessions 1-8.
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");
     QTest::addColumn<double>("maxStep");
-    QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6 << 0.5;
-    // 1 871 steps; 610 000 with the old rate scale, 700 000 and more without either of the other two.
-    QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5 << 0.5;
-    QTest::newRow("ellipse, rel_tol 2e-5") << "ellipse" << 2e-5 << 0.5;
-    QTest::newRow("ellipse, max_step 2 s") << "ellipse" << 1e-6 << 2.0;
-    QTest::newRow("square, max_step 2 s") << "square" << 1e-6 << 2.0;
+    QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6 << 2.0;
+    // At max_step 0.5 s: 610 000 steps with the old rate scale, 700 000 and more without either of the
+    // others.
+    QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5 << 2.0;
+    QTest::newRow("ellipse, rel_tol 2e-5") << "ellipse" << 2e-5 << 2.0;
+    QTest::newRow("ellipse, max_step 0.5 s") << "ellipse" << 1e-6 << 0.5;
+    QTest::newRow("square, max_step 0.5 s") << "square" << 1e-6 << 0.5;
   }
   void finalApproachFinishesAtOtherTolerances() {
     QFETCH(QString, shape);
     QFETCH(double, relTol);
     QFETCH(double, maxStep);
     Scenario s = bundled("paper-task2-" + shape + "-robust.json");
-    QCOMPARE(s.integrator.maxStep, 0.5);  // the rows above: the files' step limit ...
+    QCOMPARE(s.integrator.maxStep, 2.0);  // the rows above: the files' (the default) step limit ...
     QCOMPARE(s.integrator.relTol, 1e-6);  // ... and tolerance are these
     s.integrator.relTol = relTol;
     s.integrator.maxStep = maxStep;
