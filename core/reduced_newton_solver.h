@@ -9,7 +9,7 @@
 // For the object's mesh that is 2N unknowns instead of 4N + NE (about 3.5 times fewer) with the
 // mesh's own node adjacency as pattern.
 //
-// CVODE refactors with a new gamma far more often than it re-evaluates J (Set 1: 51 setups, 7
+// CVODE refactors with a new gamma far more often than it re-evaluates J (Set 1: 37 setups, 5
 // Jacobians), and J's pattern never changes. So the first Jacobian works out, once, where every entry
 // of J goes in K; later factorisations only run through that list and let KLU refactor K with the
 // pivot order it chose the first time. K is formed from J and gamma directly: CVODE never forms A.

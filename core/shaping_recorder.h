@@ -8,7 +8,7 @@
 // so that the ones a sample reads come first (the boundary positions and what the contact forces need);
 // a frame evaluates all of them.
 //
-// A long step (after Set 1's first seconds, 0.5 s and 50 samples each) takes its samples from a fit
+// A long step (after Set 1's first seconds, up to 2 s and 200 samples each) takes its samples from a fit
 // instead (core/step_fit.h): the sample's quantities exactly at 2 q + 1 points of a step of order q,
 // and the polynomial of degree 2 q through them at every sample. Why that is exact but for rounding, and
 // where it is not used, is in shaping_recorder.cpp. The environment variable RHEOSHAPE_EXACT_SAMPLES turns it
