@@ -67,8 +67,8 @@ struct IntegratorSpec {
   double tEnd = 60.0;            // s, end of the run
   double samplePeriod = 0.01;    // s, recording period of the time series
   double framePeriod = 0.05;     // s, recording period of whole-mesh frames (replay)
-  double relTol = 1e-5;          // relative tolerance of the adaptive BDF integrator (bench: the loosest
-                                 // decade whose final shape stays within 1e-6 m of a tight reference)
+  double relTol = 1e-5;          // relative tolerance of the adaptive BDF integrator (DESIGN.md,
+                                 // "Integrator choice": why not looser)
   double absTolPosition = 1e-8;  // m, absolute tolerance on positions (velocities: this per second)
   double maxStep = 2.0;          // s, largest step the integrator may take
 };

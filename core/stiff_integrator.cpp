@@ -172,8 +172,8 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // boundary layer fed the local error estimate: the step stalled at a constant h with the estimate
       // near 0.3 (Task 2 square robust at rel_tol 1.5e-5 with another summation order in the reduced
       // solve: 564 000 steps for the first second), and Task 2's step counts jumped with the tolerance
-      // (2 970 - 36 854 over rel_tol 1e-6 - 3e-5). At 0.01 they run 1 500 - 2 350, and the iterations
-      // a step costs more are fewer steps: Set 1 ellipse 369 -> 307 steps (docs/performance.md).
+      // (2 970 - 36 854 over rel_tol 1e-6 - 3e-5). At 0.01 they run 1 500 - 2 450, and the iterations
+      // a step costs more are fewer steps: Set 1 ellipse 369 -> 307 at 0.5 s steps (docs/performance.md).
       CVodeSetNonlinConvCoef(im.mem, 0.01) != CV_SUCCESS)
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }
