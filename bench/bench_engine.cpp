@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -39,12 +40,10 @@ void setTolerance(rheo::Scenario& s, double relTol) {
 
 // The batch path as rheoshape-cli runs it: the samples, no frames (SetupMode::Batch). One Set 1 run
 // records its frames too, as the GUI does (SetupMode::Run). relTol > 0 replaces the file's tolerances
-// (setTolerance), maxStep > 0 its step limit (s).
-void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode, double relTol = 0.0,
-              double maxStep = 0.0) {
+// (setTolerance).
+void wholeRun(benchmark::State& state, const char* file, rheo::SetupMode mode, double relTol = 0.0) {
   rheo::Scenario s = bundled(file);
   if (relTol > 0.0) setTolerance(s, relTol);
-  if (maxStep > 0.0) s.integrator.maxStep = maxStep;
   long steps = 0;
   for (auto _ : state) {
     rheo::Simulation sim(s, mode);
@@ -130,11 +129,15 @@ void toleranceAccuracy(benchmark::State& state) {
   // Arguments: rel_tol = range(0) x 10^-range(1); range(2) > 0 sets the step limit in tenths of a second.
   const double relTol =
       static_cast<double>(state.range(0)) * std::pow(10.0, -static_cast<double>(state.range(1)));
-  rheo::Scenario ref = s;  // at the scenario's step limit for both columns
-  ref.integrator.relTol = 1e-10;
-  ref.integrator.absTolPosition = 1e-13;
-  rheo::Simulation reference(ref, kBatch);
-  reference.run();
+  // The reference's final nodes, once for all the arguments, at the scenario's step limit.
+  static const auto reference = [&s] {
+    rheo::Scenario ref = s;
+    ref.integrator.relTol = 1e-10;
+    ref.integrator.absTolPosition = 1e-13;
+    rheo::Simulation sim(ref, kBatch);
+    sim.run();
+    return sim.snapshot().nodes;
+  }();
   if (state.range(2) > 0) s.integrator.maxStep = 0.1 * static_cast<double>(state.range(2));
   double worst = 0.0;
   long steps = 0;
@@ -143,7 +146,8 @@ void toleranceAccuracy(benchmark::State& state) {
     rheo::Simulation sim(s, kBatch);
     sim.run();
     steps = sim.steps();
-    const auto a = sim.snapshot().nodes, b = reference.snapshot().nodes;
+    const auto a = sim.snapshot().nodes;
+    const auto& b = reference;
     worst = 0.0;
     for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
   }

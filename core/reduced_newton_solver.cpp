@@ -151,6 +151,7 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
 
 bool ReducedNewtonSolver::setJacobian(const Eigen::Map<const Sparse>& J) {
   factored_ = false;  // j_ changes below, also when the new J is refused
+  hasJacobian_ = false;
   if (J.nonZeros() != nonZeros_ && !analyse(J)) return false;
   j_.assign(J.valuePtr(), J.valuePtr() + J.nonZeros());
   // The reduction relies on the structure: checked on the values.

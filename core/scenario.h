@@ -70,7 +70,7 @@ struct IntegratorSpec {
   double relTol = 1e-5;          // relative tolerance of the adaptive BDF integrator (DESIGN.md,
                                  // "Integrator choice": why not looser)
   double absTolPosition = 1e-8;  // m, absolute tolerance on positions (velocities: this per second)
-  double maxStep = 2.0;          // s, largest step the integrator may take
+  double maxStep = 2.0;          // s, largest step the integrator may take (DESIGN.md: why 2 s)
 };
 
 /// One tray wall: an axis-aligned rectangle, m (a static Box2D polygon).

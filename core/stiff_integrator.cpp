@@ -160,7 +160,8 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // BDF of order 3 to 5 is unstable for modes near the imaginary axis. The robust loop's boundary
       // layer (eq. 33, gain rho^2 / lambda) makes such modes in its reaching phase: without the
       // detection CVODE stays at high order and shrinks the step to ~1e-7 s instead (Task 2 square,
-      // robust: 773 000 steps for the first 0.05 s, 3 500 with it). Set 1 took 368 steps without, 369 with.
+      // robust: 773 000 steps for the first 0.05 s, 3 500 with it; session 6). Set 1 took 368 steps without,
+      // 369 with.
       CVodeSetStabLimDet(im.mem, SUNTRUE) != CV_SUCCESS ||
       // A step of seconds that fails its error test in the robust loop's stiff final approach must come
       // down to the boundary layer's scale. CVODE cuts it by the error estimate (to at most 0.2x from the
@@ -170,10 +171,10 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
       // Newton iterations stop when their estimated error is below this fraction of the error test's
       // tolerance (CVODE's default is 0.1). At 0.1 the iteration error left in the robust loop's high-gain
       // boundary layer fed the local error estimate: the step stalled at a constant h with the estimate
-      // near 0.3 (Task 2 square robust at rel_tol 1.5e-5 with another summation order in the reduced
-      // solve: 564 000 steps for the first second), and Task 2's step counts jumped with the tolerance
-      // (2 970 - 36 854 over rel_tol 1e-6 - 3e-5). At 0.01 they run 1 500 - 2 450, and the iterations
-      // a step costs more are fewer steps: Set 1 ellipse 369 -> 307 at 0.5 s steps (docs/performance.md).
+      // near 0.3 (Task 2 square robust at rel_tol 1.5e-5 with the reduced solve's row-by-row sums, now
+      // shipped: 564 000 steps for the first second), and Task 2's step counts jumped with the tolerance
+      // (2 970 - 36 854 over rel_tol 1e-6 - 3e-5). At 0.01 they run 1 495 - 2 439. The extra iterations
+      // per step are paid back by fewer steps: Set 1 ellipse 369 -> 307 at 0.5 s steps (docs/performance.md).
       CVodeSetNonlinConvCoef(im.mem, 0.01) != CV_SUCCESS)
     throw std::runtime_error("CVODE setup failed: " + im.lastMessage);
 }

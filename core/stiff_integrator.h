@@ -28,7 +28,7 @@ public:
   struct Options {
     double relTol = 1e-6;
     Vector absTol;           // one per component
-    double maxStep = 0.5;    // s
+    double maxStep = 0.5;    // s (the engines pass the scenario's, 2 s by default)
     long maxSteps = 200000;  // per advance call
     int maxOrder = 5;        // BDF order limit (1..5)
     /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending

@@ -58,8 +58,9 @@ private slots:
 
   // The reaching phase's boundary layer makes modes near the imaginary axis, where BDF of order 3-5
   // is unstable. Without CVODE's stability limit detection the square run took 773 000 steps (two
-  // minutes) for its first 0.05 s on one machine. With it, 2 400 - 12 500 steps: the count moves with
-  // any round-off change, hence the wide limit.
+  // minutes) for its first 0.05 s on one machine. With it, 2 400 - 12 500 steps before session 9, when
+  // the count moved with any round-off change, hence the wide limit; 1 500 - 1 800 with the tighter Newton
+  // test.
   void reachingPhaseTakesFewSteps_data() { bothShapes(); }
   void reachingPhaseTakesFewSteps() {
     QFETCH(QString, shape);
@@ -82,15 +83,15 @@ private slots:
   // The step counts: with CVODE's default Newton convergence coefficient (0.1) the iteration error fed the
   // local error estimate in the boundary layer, and the counts jumped with the tolerance: 5 669 for the
   // square at 2e-5, 36 854 for the ellipse at 2e-5 (max_step 0.5 s; 5 446 and 36 611 at 2 s), where they are
-  // 1 500 - 2 500 at the engine's 0.01. The shorter step limit is the one of sessions 1-8.
+  // 1 495 - 2 439 at the engine's 0.01. The shorter step limit is the one of sessions 1-8.
   void finalApproachFinishesAtOtherTolerances_data() {
     QTest::addColumn<QString>("shape");
     QTest::addColumn<double>("relTol");
     QTest::addColumn<double>("maxStep");
     QTest::newRow("ellipse, rel_tol 9e-6") << "ellipse" << 9e-6 << 2.0;
-    // At max_step 0.5 s: 610 000 steps with the old rate scale, 700 000 and more without either of the
-    // others.
     QTest::newRow("square, rel_tol 2e-5") << "square" << 2e-5 << 2.0;
+    // Before session 9: 610 000 steps with the old rate scale, 700 000 and more without either of the others.
+    QTest::newRow("square, rel_tol 2e-5, max_step 0.5 s") << "square" << 2e-5 << 0.5;
     QTest::newRow("ellipse, rel_tol 2e-5") << "ellipse" << 2e-5 << 2.0;
     QTest::newRow("ellipse, max_step 0.5 s") << "ellipse" << 1e-6 << 0.5;
     QTest::newRow("square, max_step 0.5 s") << "square" << 1e-6 << 0.5;
