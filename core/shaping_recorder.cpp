@@ -14,7 +14,7 @@ namespace rheo {
 
 // How far a step's fit may miss the exact contact forces at its check points, relative to the largest
 // force at its nodes. The forces are smooth over a long step, not polynomial: where the fit passes, it
-// meets them to 3.4e-15 of the largest force at most over the paper's runs (1.6e-13 N). The other fields need
+// meets them to 3.5e-15 of the largest force at most over the paper's runs (1.6e-13 N). The other fields need
 // no test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
 // the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
@@ -189,7 +189,6 @@ bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p, int deg
     for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
       largestForce = std::max(largestForce, std::abs(values[f]));
   }
-  fit_.finish();
   const double forceTolerance = kRelativeForceTolerance * largestForce;
   for (int k = 0; k < StepFit::kChecks; ++k) {
     const double t = fit_.checkPoint(k);

@@ -21,7 +21,7 @@ public:
   static constexpr int kChecks = 2;
 
   /// degree + 1 nodes on [t0, t1] (s) for `fields` values each, 2 <= degree <= kMaxDegree; the values are
-  /// then set through values(j), and finish() makes them ready for evaluate().
+  /// then set through values(j), and evaluate() reads them.
   void reset(double t0, double t1, int degree, int fields) {
     if (degree < 2 || degree > kMaxDegree) throw std::invalid_argument("StepFit: degree out of range");
     degree_ = degree;
@@ -47,15 +47,6 @@ public:
     return at(std::numbers::pi * (j + 0.5) / degree_);
   }
   double* values(int j) { return values_.data() + index(j, 0); }
-  /// After the values of all nodes are set: stores them field by field for evaluate().
-  void finish() {
-    byField_.resize(values_.size());
-    const size_t n = static_cast<size_t>(points());
-    for (int j = 0; j < points(); ++j)
-      for (int f = 0; f < fields_; ++f)
-        byField_[static_cast<size_t>(f) * n + static_cast<size_t>(j)] = values_[index(j, f)];
-  }
-
   /// All fields at t in [t0, t1] into out.
   void evaluate(double t, double* out) const {
     double weight[kMaxDegree + 1];
@@ -71,27 +62,14 @@ public:
       total += weight[j];
     }
     for (int j = 0; j <= degree_; ++j) weight[j] /= total;
-    switch (points()) {  // fixed sizes: unrolled sums
-      case 3: return sums<3>(weight, out);
-      case 4: return sums<4>(weight, out);
-      case 5: return sums<5>(weight, out);
-      case 6: return sums<6>(weight, out);
-      case 7: return sums<7>(weight, out);
-      case 8: return sums<8>(weight, out);
-      case 9: return sums<9>(weight, out);
-      case 10: return sums<10>(weight, out);
-      default: return sums<kMaxDegree + 1>(weight, out);
-    }
+    // out = V w, V the fields x points matrix of the values (column-major: node-major storage), as one
+    // vectorised matrix-vector product.
+    Eigen::Map<Eigen::VectorXd>(out, fields_).noalias() =
+        Eigen::Map<const Eigen::MatrixXd>(values_.data(), fields_, points()) *
+        Eigen::Map<const Eigen::VectorXd>(weight, points());
   }
 
 private:
-  template <int Points>
-  void sums(const double* weight, double* out) const {
-    using Column = Eigen::Matrix<double, Points, 1>;
-    const Eigen::Map<const Column> weights(weight);
-    for (int f = 0; f < fields_; ++f)
-      out[f] = Eigen::Map<const Column>(byField_.data() + static_cast<size_t>(f) * Points).dot(weights);
-  }
   double at(double angle) const { return mid_ + half_ * std::cos(angle); }
   size_t index(int node, int field) const {  // of a value in values_
     return static_cast<size_t>(node) * static_cast<size_t>(fields_) + static_cast<size_t>(field);
@@ -101,7 +79,6 @@ private:
   double mid_ = 0.0, half_ = 0.0;      // s, the step's middle and half its length
   double nodes_[kMaxDegree + 1] = {};  // s
   std::vector<double> values_;         // node-major: values_[j * fields_ + f]
-  std::vector<double> byField_;        // field-major: byField_[f * points() + j]
 };
 
 }  // namespace rheo

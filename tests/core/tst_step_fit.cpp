@@ -23,7 +23,6 @@ double worstError(const std::function<double(double)>& f, double t0, double t1, 
     fit.values(j)[0] = f(fit.node(j));
     fit.values(j)[1] = 2.0 * f(fit.node(j));
   }
-  fit.finish();
   double worst = 0.0;
   for (int k = 0; k <= n; ++k) {
     const double t = t0 + (t1 - t0) * k / n;
@@ -183,7 +182,6 @@ private slots:
     StepFit fit;
     fit.reset(0.0, 1.0, degree, 1);
     for (int j = 0; j < fit.points(); ++j) fit.values(j)[0] = std::sin(3.0 * j) + 0.1 * j;
-    fit.finish();
     for (int j = 0; j < fit.points(); ++j) {
       double out = 0.0;
       fit.evaluate(fit.node(j), &out);
@@ -200,7 +198,6 @@ private slots:
     const auto kink = [](double t) { return std::abs(t - 1.2345); };
     fit.reset(1.0, 1.5, degree, 1);
     for (int j = 0; j < fit.points(); ++j) fit.values(j)[0] = kink(fit.node(j));
-    fit.finish();
     double worst = 0.0;
     for (int k = 0; k < StepFit::kChecks; ++k) {
       double out = 0.0;
