@@ -123,7 +123,8 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
   // A step long enough for many samples gets a fit (once, however many calls its samples come in).
   // It pays when the step holds at least twice as many samples as the fit evaluates exactly.
   // The fit's degree covers the squared positions: twice the step's order (Set 1's long steps are of
-  // order 3, so 9 exact evaluations instead of the 13 that order 5 needs; CVODE's order is at most 5).
+  // order 3 and 4, so 9 and 11 exact evaluations instead of the 13 that order 5 needs; CVODE's order is at
+  // most 5).
   // The forces are not polynomial: where that degree misses them (order 1 and 2 steps, mostly), degree
   // 10 is tried before every sample is evaluated exactly.
   const auto worthFitting = [&](int degree) {

@@ -111,7 +111,7 @@ private slots:
   void reproducesAreaAndSquaredDistanceOfOrderQMotion_data() {
     QTest::addColumn<int>("order");
     QTest::newRow("order 5, CVODE's highest") << 5;
-    QTest::newRow("order 3, Set 1's long steps") << 3;
+    QTest::newRow("order 3") << 3;
     QTest::newRow("order 1") << 1;
   }
   void reproducesAreaAndSquaredDistanceOfOrderQMotion() {
