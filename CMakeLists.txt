@@ -34,10 +34,13 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 
 configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rheoshape/version.h @ONLY)
 
+# Qt first: app/ links the ui library, whose icon resource needs Qt's imported targets in app/'s scope.
+if(RHEOSHAPE_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg SvgWidgets)
+endif()
 add_subdirectory(core)
 add_subdirectory(app)
 if(RHEOSHAPE_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts Svg SvgWidgets)
   add_subdirectory(ui)
 endif()
 if(RHEOSHAPE_TESTS)

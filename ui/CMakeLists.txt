@@ -5,6 +5,9 @@ file(GLOB RHEO_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${
 add_library(rheoshape_ui STATIC ${RHEO_UI_SOURCES})
 target_include_directories(rheoshape_ui PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rheoshape_ui PUBLIC rheoshape_core Qt6::Widgets Qt6::Charts Qt6::Svg Qt6::SvgWidgets)
+# The application icon (also installed for the desktop file, packaging/), as :/icons/rheoshape.svg.
+qt_add_resources(rheoshape_ui "icons" PREFIX "/" BASE ${CMAKE_SOURCE_DIR}/resources
+  FILES ${CMAKE_SOURCE_DIR}/resources/icons/rheoshape.svg)
 # The last place the Examples menu looks for the bundled scenarios: the source tree (a build that
 # was not installed). Before it: $RHEOSHAPE_SCENARIO_DIR, then <exe>/../share/rheoshape/scenarios.
 target_compile_definitions(rheoshape_ui PRIVATE

@@ -28,6 +28,7 @@
 #include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QIcon>
 #include <QLabel>
 #include <QLocale>
 #include <QMenuBar>
@@ -47,6 +48,8 @@ namespace rheo::ui {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setObjectName(QStringLiteral("mainWindow"));
+  // The title bar, the task bar and the About box show it (resources/icons, a Qt resource of ui/).
+  setWindowIcon(QIcon(QStringLiteral(":/icons/rheoshape.svg")));
   document_ = new ScenarioDocument(this);
   controller_ = new SimulationController(this);
 

@@ -15,6 +15,8 @@
 #include <QAction>
 #include <QDir>
 #include <QDockWidget>
+#include <QIcon>
+#include <QImage>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -264,6 +266,22 @@ private slots:
         loadScenario(QFile::encodeName(sourceScenario(QStringLiteral("default.json"))).toStdString());
     QCOMPARE(scenarioToJson(w.document()->scenario()), scenarioToJson(expected));
     QCOMPARE(defaultScenarioFile(), sourceScenario(QStringLiteral("default.json")));
+  }
+
+  // The window carries the bundled logo (a Qt resource drawn by the SVG icon engine): without the
+  // resource or the engine the icon is null or its pixmap empty.
+  void windowShowsTheApplicationIcon() {
+    MainWindow w;
+    const QIcon icon = w.windowIcon();
+    QVERIFY(!icon.isNull());
+    const QImage image = icon.pixmap(QSize(128, 128)).toImage().convertToFormat(QImage::Format_ARGB32);
+    QCOMPARE(image.size(), QSize(128, 128));
+    // The dough blob's lit side, the gradient's middle stop #f2cd88, near (52, 50) of the 128-unit drawing.
+    const QColor dough = image.pixelColor(52, 62);
+    QVERIFY2(dough.alpha() == 255 && dough.red() > dough.green() && dough.green() > dough.blue() &&
+                 dough.blue() < 200,
+             qPrintable(dough.name(QColor::HexArgb)));
+    QCOMPARE(image.pixelColor(0, 0).alpha(), 0);  // the corners stay transparent
   }
 };
 
