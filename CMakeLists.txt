@@ -31,6 +31,9 @@ find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTU
 find_package(box2d 2.4 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
+# CAMD (SuiteSparse, beside KLU): the constrained ordering of core/split_lu.cpp's halves.
+find_library(RHEOSHAPE_CAMD_LIBRARY NAMES camd REQUIRED)
+find_package(Threads REQUIRED)  # core/split_lu.cpp factors two halves at once
 
 configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rheoshape/version.h @ONLY)
 

@@ -96,7 +96,9 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
 }
 void meshSizes(benchmark::internal::Benchmark* b) {
   for (int nodes : {145, 1000, 5000, 20000}) b->Arg(nodes);
-  b->Unit(benchmark::kMillisecond)->Iterations(1);
+  // Real time: on large meshes the factorisations run on two threads (core/split_lu.h), and the
+  // rates would otherwise come from the main thread's CPU time.
+  b->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 }
 BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s, 2.0)->Apply(meshSizes);
 BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s, 60.0)->Apply(meshSizes);

@@ -1,5 +1,7 @@
 #include "core/reduced_newton_solver.h"
 
+#include "core/split_lu.h"
+
 #include <klu.h>
 
 #include <algorithm>
@@ -20,7 +22,8 @@ struct ReducedNewtonSolver::Klu {
   }
 };
 
-ReducedNewtonSolver::ReducedNewtonSolver(int n) : n_(n), klu_(std::make_unique<Klu>()) {}
+ReducedNewtonSolver::ReducedNewtonSolver(int n, bool allowSplit)
+    : n_(n), klu_(std::make_unique<Klu>()), allowSplit_(allowSplit) {}
 ReducedNewtonSolver::~ReducedNewtonSolver() = default;
 
 bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
@@ -140,6 +143,7 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
   if (klu.symbolic) klu_free_symbolic(&klu.symbolic, &klu.common);
   klu.symbolic = klu_analyze(n_, kp_.data(), ki_.data(), &klu.common);
   if (!klu.symbolic) return false;
+  split_ = allowSplit_ ? SplitLu::analyse(n_, kp_, ki_) : nullptr;
   kx_.assign(ki_.size(), 0.0);
   dInv_.assign(m, 1.0);
   msvValue_.assign(msv_.size(), 0.0);
@@ -195,6 +199,16 @@ bool ReducedNewtonSolver::factor(double gamma) {
 }
 
 bool ReducedNewtonSolver::factorK() {
+  // A large K in two halves at once, with the same tests of its factors as K whole below; when the
+  // split has no sound factors, K whole from then on.
+  if (split_) {
+    const bool checkGrowth = !(gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_);
+    if (split_->factor(kx_.data(), checkGrowth)) {
+      if (checkGrowth) pivotGamma_ = gamma_;
+      return true;
+    }
+    split_.reset();
+  }
   Klu& klu = *klu_;
   // Soundness tests of a factorisation: KLU's condition estimate (SUNDIALS' own test in its KLU solver)
   // and its reciprocal pivot growth.
@@ -257,7 +271,10 @@ void ReducedNewtonSolver::solve(double* r) const {
     for (int q = vsRowStart_[i]; q < vsRowStart_[i + 1]; ++q) vs += vsRowValue_[q] * w_[vsState_[q]];
     dv_[i] = rv[i] + gamma * vx + vs;
   }
-  klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);
+  if (split_)
+    split_->solve(dv_.data());
+  else
+    klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);
   // d_s = D^-1 (t + gamma (gamma J_sx + J_sv) d_v);  d_x = r_x + gamma d_v
   for (size_t k = 0; k < states_.size(); ++k) {
     double sum = 0.0;

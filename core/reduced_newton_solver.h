@@ -20,12 +20,15 @@
 
 namespace rheo {
 
+class SplitLu;
+
 class ReducedNewtonSolver {
 public:
   using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 
-  /// n: number of positions (= velocities); the rest of the state are internal states.
-  explicit ReducedNewtonSolver(int n);
+  /// n: number of positions (= velocities); the rest of the state are internal states. allowSplit:
+  /// factor a large K as two halves on two threads (core/split_lu.h); false for comparisons.
+  explicit ReducedNewtonSolver(int n, bool allowSplit = true);
   ~ReducedNewtonSolver();
   ReducedNewtonSolver(const ReducedNewtonSolver&) = delete;
   ReducedNewtonSolver& operator=(const ReducedNewtonSolver&) = delete;
@@ -37,6 +40,8 @@ public:
   bool factor(double gamma);
   /// Solves A d = r in place (r in, d out) for the A of the last factor().
   void solve(double* r) const;
+  /// K is factored as two halves (core/split_lu.h): a large mesh whose split has stayed sound.
+  bool splitsK() const { return split_ != nullptr; }
 
 private:
   // Where the entries of J go; positions are indices into J's value array.
@@ -72,6 +77,8 @@ private:
   std::vector<double> kx_;
   struct Klu;  // KLU's objects (klu.h stays out of this header)
   std::unique_ptr<Klu> klu_;
+  bool allowSplit_;
+  std::unique_ptr<SplitLu> split_;  // K in two halves (large meshes), while its factors stay sound
 
   // Values of the last Jacobian and factorisation.
   std::vector<double> j_;  // J's values

@@ -21,10 +21,18 @@ using namespace rheo;
 
 namespace {
 
-DynamicsModel makeModel(int contacts, bool mismatch, bool robust) {
+// The paper's disc, or with rings > 0 a finer hexagonal mesh of it: rings rings of 6 k nodes,
+// 1 + 3 rings (rings + 1) nodes in all.
+DynamicsModel makeModel(int contacts, bool mismatch, bool robust, int rings = 0) {
   DynamicsModel m;
   const auto circle = makeCurve(paperCircle());
-  m.mesh = generateMesh(*circle, MeshSpec{});
+  MeshSpec spec;
+  if (rings > 0) {
+    spec.ringNodes.clear();
+    for (int k = 1; k < rings; ++k) spec.ringNodes.push_back(6 * k);
+    spec.boundaryNodes = 6 * rings;
+  }
+  m.mesh = generateMesh(*circle, spec);
   if (mismatch) {
     m.plant.nodeMass = 0.0075;
     m.plant.k1 = 575;
@@ -188,6 +196,51 @@ private slots:
                               .arg(gamma)
                               .arg(residual)
                               .arg(referenceResidual)));
+    }
+  }
+
+  // On a fine mesh K is factored as two halves on two threads (core/split_lu.h): its solves must be
+  // as accurate as those of K factored whole, with the robust loop's high-gain rows too. At this
+  // perturbed state the robust K needs partial pivoting, which takes a pivot of one half from the
+  // separator's rows: the split is refused there and K factored whole (a Task 2 robust run on 1 951
+  // nodes kept the split for all of its 496 setups of the first 0.3 s).
+  void splitAndWholeReducedSolvesAgree_data() {
+    QTest::addColumn<bool>("robust");
+    QTest::newRow("computed torque") << false;
+    QTest::newRow("robust loop") << true;
+  }
+  void splitAndWholeReducedSolvesAgree() {
+    QFETCH(bool, robust);
+    const CoupledDynamics dyn(makeModel(24, robust, robust, 26));  // 2 107 nodes, 4 214 velocities
+    QCOMPARE(dyn.nodeCount(), 2107);
+    SparseMatrix J;
+    QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
+    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
+                                             J.innerIndexPtr(), J.valuePtr());
+    ReducedNewtonSolver split(2 * dyn.nodeCount()), whole(2 * dyn.nodeCount(), false);
+    QVERIFY(split.setJacobian(map) && whole.setJacobian(map));
+    QVERIFY(split.splitsK() && !whole.splitsK());
+    std::mt19937 rng(7);
+    std::normal_distribution<double> g;
+    SparseMatrix I(dyn.size(), dyn.size());
+    I.setIdentity();
+    for (double gamma : {1e-6, 1e-4, 3e-3, 5e-3}) {  // afresh, then refactored with the first pivots
+      QVERIFY(split.factor(gamma) && whole.factor(gamma));
+      QCOMPARE(split.splitsK(), !robust || gamma < 3e-3);
+      const SparseMatrix A = I - gamma * J;
+      Eigen::VectorXd r(dyn.size());
+      for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
+      Eigen::VectorXd a = r, b = r;
+      split.solve(a.data());
+      whole.solve(b.data());
+      const double residualSplit = (A * a - r).norm() / r.norm(),
+                   residualWhole = (A * b - r).norm() / r.norm();
+      QVERIFY2(residualSplit < std::max(10.0 * residualWhole, 1e-13),
+               qPrintable(QString("gamma %1: relative residual %2, whole %3")
+                              .arg(gamma)
+                              .arg(residualSplit)
+                              .arg(residualWhole)));
+      QVERIFY2((a - b).norm() < 1e-8 * b.norm(), qPrintable(QString("gamma %1").arg(gamma)));
     }
   }
 

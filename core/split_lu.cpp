@@ -1,0 +1,399 @@
+#include "core/split_lu.h"
+
+#include <camd.h>
+#include <klu.h>
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <thread>
+
+namespace rheo {
+namespace {
+
+// Below this many unknowns one KLU factorisation is cheap, and the split's fixed costs (the dense
+// separator, two hand-offs between the threads per solve) would show. Set 1's first 2 s on finer
+// meshes, split against whole: 919 nodes (1 838 unknowns) 0.19 s against 0.20 s, 1 951 nodes 0.48 s
+// against 0.58 s, 4 921 nodes 1.5 s against 2.4 s.
+constexpr int kMinUnknowns = 1500;
+// A separator larger than this share of the unknowns makes the dense part too costly.
+constexpr int kMaxSeparatorShare = 8;  // |S| <= n / 8
+// Soundness of a half's factors, as ReducedNewtonSolver tests K's own (condition estimate, growth).
+const double kMinCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
+constexpr double kMinGrowth = 0.1;
+
+// KLU keeps each column of L and U as its row indices (ints) followed by its values, in doubles.
+int indexUnits(int length) { return static_cast<int>((sizeof(int) * static_cast<size_t>(length) + 7) / 8); }
+
+}  // namespace
+
+// One bordered half: its unknowns D (first) and the separator S (last), its matrix and KLU's factors.
+struct SplitLu::Half {
+  std::vector<int> unknowns;  // K's index of each local unknown
+  int nd = 0, ns = 0;
+  std::vector<int> bp, bi;  // B's pattern (CSC, sorted rows)
+  std::vector<int> source;  // position in K's values of each entry of B
+  std::vector<double> bx;
+  std::vector<int> order;  // CAMD's: D first, then S
+  klu_common common{};
+  klu_symbolic* symbolic = nullptr;
+  klu_numeric* numeric = nullptr;
+  double flops = 0.0;
+  bool partialPivoting = false;  // KLU's diagonal preference grew the pivots once: not used again
+  // The trailing S x S blocks of L (unit lower) and U, and their product, in KLU's pivotal order.
+  Eigen::MatrixXd lss, uss, product;
+  std::vector<double> y;     // solve workspace: the half's unknowns in pivotal order
+  Eigen::VectorXd coupling;  // forward solve: L_SS w, this half's part of the separator's right side
+  Eigen::VectorXd permuted;  // back solve: x_S in this half's column order
+  bool ok = false;
+
+  Half() { klu_defaults(&common); }
+  ~Half() {
+    if (numeric) klu_free_numeric(&numeric, &common);
+    if (symbolic) klu_free_symbolic(&symbolic, &common);
+  }
+  int size() const { return nd + ns; }
+  const double* lu() const { return static_cast<const double*>(numeric->LUbx[0]); }
+  double scale(int k) const { return numeric->Rs ? numeric->Rs[k] : 1.0; }
+};
+
+struct SplitLu::Dense {
+  Eigen::MatrixXd s;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::VectorXd rhs, x;
+  std::vector<int> diagonalAt;  // position of K(S_a, S_a) in K's values (half 1 borders with it only)
+};
+
+// A second thread that runs half 1 while the caller runs half 0. A solve's halves take tenths of a
+// millisecond, and a hand-off through a mutex and condition variables cost about 25 us of that on the
+// CI machine kind; so each side first spins on the hand-off's counter for up to 0.1 ms (1 us a hand-off)
+// and only then sleeps on it (C++20 atomic wait, a futex).
+struct SplitLu::Worker {
+  std::atomic<unsigned> posted{0}, done{0};  // jobs handed to the worker, jobs it finished
+  std::atomic<bool> stop{false};
+  const std::function<void(int)>* job = nullptr;
+  std::thread thread;
+
+  Worker() : thread([this] { loop(); }) {}
+  ~Worker() {
+    stop = true;
+    posted.fetch_add(1);
+    posted.notify_one();
+    thread.join();
+  }
+  // Until the counter leaves `from`, spinning first.
+  static unsigned awaitChange(const std::atomic<unsigned>& counter, unsigned from) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
+    for (;;) {
+      const unsigned now = counter.load(std::memory_order_acquire);
+      if (now != from) return now;
+      if (std::chrono::steady_clock::now() > until) break;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    counter.wait(from, std::memory_order_acquire);
+    return counter.load(std::memory_order_acquire);
+  }
+  void loop() {
+    unsigned seen = 0;
+    for (;;) {
+      seen = awaitChange(posted, seen);
+      if (stop) return;
+      (*job)(1);
+      done.store(seen, std::memory_order_release);
+      done.notify_one();
+    }
+  }
+  void runBoth(const std::function<void(int)>& f) {
+    job = &f;
+    const unsigned ticket = posted.fetch_add(1, std::memory_order_acq_rel) + 1;
+    posted.notify_one();
+    f(0);
+    for (unsigned d = done.load(std::memory_order_acquire); d != ticket;) d = awaitChange(done, d);
+  }
+};
+
+SplitLu::SplitLu() : schur_(std::make_unique<Dense>()) {
+  Eigen::initParallel();  // Eigen's products run on both threads (its documented requirement)
+  halves_[0] = std::make_unique<Half>();
+  halves_[1] = std::make_unique<Half>();
+}
+
+SplitLu::~SplitLu() = default;
+
+std::unique_ptr<SplitLu> SplitLu::analyse(int n, const std::vector<int>& columnStart,
+                                          const std::vector<int>& rows) {
+  if (n < kMinUnknowns) return nullptr;
+  // The pattern's graph, made symmetric: the halves must not touch in either direction.
+  std::vector<std::vector<int>> neighbours(n);
+  for (int j = 0; j < n; ++j)
+    for (int q = columnStart[j]; q < columnStart[j + 1]; ++q)
+      if (rows[q] != j) {
+        neighbours[j].push_back(rows[q]);
+        neighbours[rows[q]].push_back(j);
+      }
+  // Breadth-first levels from a pseudo-peripheral unknown (three sweeps): on a mesh each level is a
+  // line across it, and any level separates the ones before it from the ones after it.
+  std::vector<int> level;
+  const auto sweep = [&](int root) {
+    level.assign(n, -1);
+    std::vector<int> queue{root};
+    level[root] = 0;
+    for (size_t h = 0; h < queue.size(); ++h)
+      for (int k : neighbours[queue[h]])
+        if (level[k] < 0) {
+          level[k] = level[queue[h]] + 1;
+          queue.push_back(k);
+        }
+    return queue.size() == static_cast<size_t>(n) ? queue.back() : -1;
+  };
+  int root = 0;
+  for (int s = 0; s < 3; ++s) {
+    root = sweep(root);
+    if (root < 0) return nullptr;  // not connected
+  }
+  const int levels = *std::max_element(level.begin(), level.end()) + 1;
+  std::vector<int> count(levels, 0);
+  for (int l : level) ++count[l];
+
+  // A level near the middle, the one whose halves CAMD expects to cost the most evenly.
+  int middle = 0;
+  for (int below = 0; middle < levels && below + count[middle] < n / 2; ++middle) below += count[middle];
+  std::unique_ptr<SplitLu> best;
+  double bestCost = std::numeric_limits<double>::infinity();
+  for (int cut = std::max(1, middle - 3); cut <= std::min(levels - 2, middle + 3); ++cut) {
+    int below = 0;
+    for (int l = 0; l < cut; ++l) below += count[l];
+    const int above = n - below - count[cut];
+    // A small separator that leaves one half tiny (a densely coupled unknown) saves nothing.
+    if (count[cut] * kMaxSeparatorShare > n || 4 * std::min(below, above) < n) continue;
+    std::unique_ptr<SplitLu> split(new SplitLu());
+    for (int j = 0; j < n; ++j)
+      if (level[j] == cut) split->separator_.push_back(j);
+    const int ns = static_cast<int>(split->separator_.size());
+    double cost = 0.0;
+    for (int h = 0; h < 2; ++h) {
+      Half& half = *split->halves_[h];
+      for (int j = 0; j < n; ++j)
+        if (h == 0 ? level[j] < cut : level[j] > cut) half.unknowns.push_back(j);
+      half.nd = static_cast<int>(half.unknowns.size());
+      half.ns = ns;
+      half.unknowns.insert(half.unknowns.end(), split->separator_.begin(), split->separator_.end());
+      std::vector<int> local(n, -1);
+      for (int a = 0; a < half.size(); ++a) local[half.unknowns[a]] = a;
+      // B: K's rows and columns of the half; half 1's S x S block is K's diagonal there only.
+      half.bp.assign(1, 0);
+      std::vector<std::pair<int, int>> column;  // (local row, position in K)
+      for (int a = 0; a < half.size(); ++a) {
+        const int j = half.unknowns[a];
+        column.clear();
+        for (int q = columnStart[j]; q < columnStart[j + 1]; ++q) {
+          const int r = local[rows[q]];
+          if (r < 0 || (h == 1 && a >= half.nd && r >= half.nd && rows[q] != j)) continue;
+          column.emplace_back(r, q);
+        }
+        std::sort(column.begin(), column.end());
+        for (const auto& [r, q] : column) {
+          half.bi.push_back(r);
+          half.source.push_back(q);
+        }
+        half.bp.push_back(static_cast<int>(half.bi.size()));
+      }
+      half.bx.assign(half.bi.size(), 0.0);
+      // CAMD with the separator constrained to come last; D's pivots must stay in D.
+      std::vector<int> constraint(half.size(), 0);
+      std::fill(constraint.begin() + half.nd, constraint.end(), 1);
+      half.order.resize(half.size());
+      double control[CAMD_CONTROL], info[CAMD_INFO];
+      camd_defaults(control);
+      if (camd_order(half.size(), half.bp.data(), half.bi.data(), half.order.data(), control, info,
+                     constraint.data()) != CAMD_OK)
+        return nullptr;
+      for (int k = 0; k < half.nd; ++k)
+        if (half.order[k] >= half.nd) return nullptr;
+      cost = std::max(cost, 2.0 * info[CAMD_NMULTSUBS_LU] + info[CAMD_NDIV]);
+    }
+    cost += 2.0 / 3.0 * std::pow(static_cast<double>(ns), 3.0);  // the dense separator
+    if (cost < bestCost) {
+      bestCost = cost;
+      best = std::move(split);
+    }
+  }
+  if (!best) return nullptr;
+  for (auto& half : best->halves_) {
+    half->common.btf = 0;  // one block: the trailing S x S block must be the last columns
+    half->symbolic = klu_analyze_given(half->size(), half->bp.data(), half->bi.data(), half->order.data(),
+                                       half->order.data(), &half->common);
+    if (!half->symbolic) return nullptr;
+  }
+  Dense& d = *best->schur_;
+  for (int j : best->separator_)
+    d.diagonalAt.push_back(static_cast<int>(
+        std::lower_bound(rows.begin() + columnStart[j], rows.begin() + columnStart[j + 1], j) -
+        rows.begin()));
+  for (size_t a = 0; a < best->separator_.size(); ++a)
+    if (rows[d.diagonalAt[a]] != best->separator_[a]) return nullptr;  // K needs its diagonal
+  if (std::thread::hardware_concurrency() > 1) best->worker_ = std::make_unique<Worker>();
+  return best;
+}
+
+bool SplitLu::factorHalf(int h, const double* values, bool checkGrowth) {
+  Half& half = *halves_[h];
+  for (size_t k = 0; k < half.source.size(); ++k) half.bx[k] = values[half.source[k]];
+  const auto conditioned = [&half] {
+    return klu_rcond(half.symbolic, half.numeric, &half.common) == 1 && half.common.rcond >= kMinCondition;
+  };
+  const auto lowGrowth = [&half] {
+    return klu_rgrowth(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, half.numeric,
+                       &half.common) == 1 &&
+           half.common.rgrowth >= kMinGrowth;
+  };
+  // ReducedNewtonSolver's policy for K whole (its factorK): the old pivot order while it stays sound;
+  // afresh with KLU's diagonal preference, then with plain partial pivoting when that grows the pivots
+  // (from then on for this half). A pivot of D's columns taken from an S row would mix the halves:
+  // refused, and refused factors are not kept (a refactorisation would reuse their pivots).
+  if (half.numeric &&
+      klu_refactor(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, half.numeric,
+                   &half.common) == 1 &&
+      conditioned() && (!checkGrowth || lowGrowth())) {
+    return extractTrailing(half);
+  }
+  for (;;) {
+    if (half.numeric) klu_free_numeric(&half.numeric, &half.common);
+    half.common.tol = half.partialPivoting ? 1.0 : 0.001;
+    half.numeric = klu_factor(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, &half.common);
+    if (!half.numeric) return false;
+    bool pivotsInD = half.common.status == KLU_OK;
+    for (int k = 0; k < half.nd && pivotsInD; ++k) pivotsInD = half.numeric->Pnum[k] < half.nd;
+    if (pivotsInD && conditioned() && (half.partialPivoting || lowGrowth())) break;
+    klu_free_numeric(&half.numeric, &half.common);
+    if (half.partialPivoting || !pivotsInD) return false;
+    half.partialPivoting = true;
+  }
+  if (klu_flops(half.symbolic, half.numeric, &half.common) == 1) half.flops = half.common.flops;
+  return extractTrailing(half);
+}
+
+bool SplitLu::extractTrailing(Half& half) {
+  // The trailing blocks: columns nd.. of L (rows below the diagonal, all in S) and of U (rows in S).
+  const int nd = half.nd, ns = half.ns;
+  half.lss.setIdentity(ns, ns);
+  half.uss.setZero(ns, ns);
+  const double* lu = half.lu();
+  const double* udiag = static_cast<const double*>(half.numeric->Udiag);
+  for (int k = nd; k < nd + ns; ++k) {
+    const int* li = reinterpret_cast<const int*>(lu + half.numeric->Lip[k]);
+    const double* lx = lu + half.numeric->Lip[k] + indexUnits(half.numeric->Llen[k]);
+    for (int q = 0; q < half.numeric->Llen[k]; ++q) half.lss(li[q] - nd, k - nd) = lx[q];
+    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
+    const double* ux = lu + half.numeric->Uip[k] + indexUnits(half.numeric->Ulen[k]);
+    for (int q = 0; q < half.numeric->Ulen[k]; ++q)
+      if (ui[q] >= nd) half.uss(ui[q] - nd, k - nd) = ux[q];
+    half.uss(k - nd, k - nd) = udiag[k];
+  }
+  half.product.noalias() = half.lss.triangularView<Eigen::UnitLower>() * half.uss;
+  return true;
+}
+
+bool SplitLu::factor(const double* values, bool checkGrowth) {
+  const std::function<void(int)> job = [&](int h) { halves_[h]->ok = factorHalf(h, values, checkGrowth); };
+  if (worker_) {
+    worker_->runBoth(job);
+  } else {
+    job(0);
+    job(1);
+  }
+  if (!halves_[0]->ok || !halves_[1]->ok) return false;
+  // S = sum over the halves of R_S P_S^T (L_SS U_SS) Q_S^T, less the diagonal half 1 was bordered with.
+  Dense& d = *schur_;
+  const int ns = static_cast<int>(separator_.size());
+  d.s.setZero(ns, ns);
+  for (const auto& half : halves_) {
+    const int nd = half->nd;
+    const int* p = half->numeric->Pnum;
+    const int* q = half->symbolic->Q;
+    for (int l = 0; l < ns; ++l) {
+      const int column = q[nd + l] - nd;
+      for (int k = 0; k < ns; ++k) d.s(p[nd + k] - nd, column) += half->scale(nd + k) * half->product(k, l);
+    }
+  }
+  for (int a = 0; a < ns; ++a) d.s(a, a) -= values[d.diagonalAt[a]];
+  d.lu.compute(d.s);
+  return d.lu.rcond() >= kMinCondition;
+}
+
+void SplitLu::forwardHalf(int h, const double* b) {
+  Half& half = *halves_[h];
+  const int nd = half.nd, n = half.size();
+  half.y.resize(n);
+  const int* p = half.numeric->Pnum;
+  for (int k = 0; k < nd; ++k) half.y[k] = b[half.unknowns[p[k]]] / half.scale(k);
+  std::fill(half.y.begin() + nd, half.y.end(), 0.0);
+  // L y = y (unit lower, by columns)
+  const double* lu = half.lu();
+  for (int k = 0; k < n; ++k) {
+    const double yk = half.y[k];
+    if (yk == 0.0) continue;
+    const int len = half.numeric->Llen[k];
+    const int* li = reinterpret_cast<const int*>(lu + half.numeric->Lip[k]);
+    const double* lx = lu + half.numeric->Lip[k] + indexUnits(len);
+    for (int q = 0; q < len; ++q) half.y[li[q]] -= lx[q] * yk;
+  }
+  // With S's right side 0 its part is w = -L_SS^-1 L_Sd z, and -A_Sd A_dd^-1 b_d = R_S P_S^T L_SS w.
+  half.coupling.noalias() = half.lss.triangularView<Eigen::UnitLower>() *
+                            Eigen::Map<const Eigen::VectorXd>(half.y.data() + nd, half.ns);
+}
+
+void SplitLu::backHalf(int h, double* b) {
+  Half& half = *halves_[h];
+  const int nd = half.nd, n = half.size();
+  const int* q = half.symbolic->Q;
+  half.permuted.resize(half.ns);
+  for (int l = 0; l < half.ns; ++l) half.permuted[l] = schur_->x[q[nd + l] - nd];
+  Eigen::Map<Eigen::VectorXd>(half.y.data() + nd, half.ns).noalias() =
+      half.uss.triangularView<Eigen::Upper>() * half.permuted;
+  // U y = y (upper, by columns, diagonal apart)
+  const double* lu = half.lu();
+  const double* udiag = static_cast<const double*>(half.numeric->Udiag);
+  for (int k = n - 1; k >= 0; --k) {
+    const double yk = half.y[k] /= udiag[k];
+    const int len = half.numeric->Ulen[k];
+    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
+    const double* ux = lu + half.numeric->Uip[k] + indexUnits(len);
+    for (int r = 0; r < len; ++r) half.y[ui[r]] -= ux[r] * yk;
+  }
+  for (int k = 0; k < nd; ++k) b[half.unknowns[q[k]]] = half.y[k];
+}
+
+void SplitLu::solve(double* b) {
+  const auto both = [this](const std::function<void(int)>& f) {
+    if (worker_) {
+      worker_->runBoth(f);
+    } else {
+      f(0);
+      f(1);
+    }
+  };
+  both([&](int h) { forwardHalf(h, b); });
+  Dense& d = *schur_;
+  const int ns = static_cast<int>(separator_.size());
+  d.rhs.resize(ns);
+  for (int a = 0; a < ns; ++a) d.rhs[a] = b[separator_[a]];
+  for (const auto& half : halves_) {
+    const int nd = half->nd;
+    const int* p = half->numeric->Pnum;
+    for (int k = 0; k < ns; ++k) d.rhs[p[nd + k] - nd] += half->scale(nd + k) * half->coupling[k];
+  }
+  d.x = d.lu.solve(d.rhs);
+  both([&](int h) { backHalf(h, b); });
+  for (int a = 0; a < ns; ++a) b[separator_[a]] = d.x[a];
+}
+
+double SplitLu::halfFlops(int half) const { return halves_[half]->flops; }
+
+}  // namespace rheo
