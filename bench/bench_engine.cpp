@@ -19,17 +19,21 @@ rheo::Scenario bundled(const std::string& name) {
   return rheo::loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/") + name);
 }
 
-// A hexagonal ring mesh of the paper's disc with about `nodes` nodes: R rings of 6 k nodes and a
-// boundary of 6 R, 1 + 3 R (R + 1) nodes in all (R = 18: 1 027, R = 40: 4 921, R = 81: 19 927).
-rheo::MeshSpec discMesh(int nodes) {
-  rheo::MeshSpec m;
-  if (nodes <= 145) return m;  // the paper's 145-node mesh
+// The same disc on a finer hexagonal ring mesh of about `nodes` nodes: R rings of 6 k nodes and a
+// boundary of 6 R, 1 + 3 R (R + 1) nodes in all (R = 18: 1 027, R = 40: 4 921, R = 81: 19 927). The
+// object keeps its 0.87 kg, so each node weighs 0.87 kg / N (the plant's and the controller's); the
+// elements keep k1, c1 and c2, which in a planar network keeps the material's moduli. (Until session 10
+// every node kept 0.006 kg: a 120 kg disc at 19 927 nodes, which took 414 steps for the first 2 s
+// instead of about 190.)
+void fineDisc(rheo::Scenario& s, int nodes) {
+  if (nodes <= 145) return;  // the paper's 145-node mesh
   int R = 1;
   while (1 + 3 * (R + 1) * (R + 2) <= nodes) ++R;
-  m.ringNodes.clear();
-  for (int k = 1; k < R; ++k) m.ringNodes.push_back(6 * k);
-  m.boundaryNodes = 6 * R;
-  return m;
+  s.mesh.ringNodes.clear();
+  for (int k = 1; k < R; ++k) s.mesh.ringNodes.push_back(6 * k);
+  s.mesh.boundaryNodes = 6 * R;
+  const double mass = 145 * s.plant.nodeMass;  // kg, the paper's object
+  s.plant.nodeMass = s.model.nodeMass = mass / (1 + 3 * R * (R + 1));
 }
 
 // A tolerance as toleranceAccuracy and the issue's speed goal vary it: rel_tol, and abs_tol 1e-3 of it (m).
@@ -78,7 +82,7 @@ BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nom
 //  - over the whole 60 s run, as a user running the scenario sees it.
 void perSimulatedSecond(benchmark::State& state, double tEnd) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
-  s.mesh = discMesh(static_cast<int>(state.range(0)));
+  fineDisc(s, static_cast<int>(state.range(0)));
   s.integrator.tEnd = tEnd;
   int nodes = 0;
   long steps = 0;
