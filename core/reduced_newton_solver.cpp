@@ -144,6 +144,7 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
   klu.symbolic = klu_analyze(n_, kp_.data(), ki_.data(), &klu.common);
   if (!klu.symbolic) return false;
   split_ = allowSplit_ ? SplitLu::analyse(n_, kp_, ki_) : nullptr;
+  splitFactored_ = false;
   kx_.assign(ki_.size(), 0.0);
   dInv_.assign(m, 1.0);
   msvValue_.assign(msv_.size(), 0.0);
@@ -199,15 +200,20 @@ bool ReducedNewtonSolver::factor(double gamma) {
 }
 
 bool ReducedNewtonSolver::factorK() {
-  // A large K in two halves at once, with the same tests of its factors as K whole below; when the
-  // split has no sound factors, K whole from then on.
+  // A large K in two halves at once, with the same kinds of tests of its factors as K whole below. When
+  // the split is unsound at these values, K whole this time; when it cannot serve K (a half would pivot
+  // on the separator), K whole from then on.
+  splitFactored_ = false;
   if (split_) {
     const bool checkGrowth = !(gamma_ < 10.0 * pivotGamma_ && gamma_ > 0.1 * pivotGamma_);
-    if (split_->factor(kx_.data(), checkGrowth)) {
-      if (checkGrowth) pivotGamma_ = gamma_;
-      return true;
+    switch (split_->factor(kx_.data(), checkGrowth)) {
+      case SplitLu::Outcome::Sound:
+        if (checkGrowth) pivotGamma_ = gamma_;
+        splitFactored_ = true;
+        return true;
+      case SplitLu::Outcome::Refused: split_.reset(); break;
+      case SplitLu::Outcome::Unsound: break;
     }
-    split_.reset();
   }
   Klu& klu = *klu_;
   // Soundness tests of a factorisation: KLU's condition estimate (SUNDIALS' own test in its KLU solver)
@@ -271,7 +277,7 @@ void ReducedNewtonSolver::solve(double* r) const {
     for (int q = vsRowStart_[i]; q < vsRowStart_[i + 1]; ++q) vs += vsRowValue_[q] * w_[vsState_[q]];
     dv_[i] = rv[i] + gamma * vx + vs;
   }
-  if (split_)
+  if (splitFactored_)
     split_->solve(dv_.data());
   else
     klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);

@@ -40,8 +40,8 @@ public:
   bool factor(double gamma);
   /// Solves A d = r in place (r in, d out) for the A of the last factor().
   void solve(double* r) const;
-  /// K is factored as two halves (core/split_lu.h): a large mesh whose split has stayed sound.
-  bool splitsK() const { return split_ != nullptr; }
+  /// The last factorisation of K was of two halves (core/split_lu.h): a large mesh, the split sound.
+  bool splitsK() const { return splitFactored_; }
 
 private:
   // Where the entries of J go; positions are indices into J's value array.
@@ -78,7 +78,8 @@ private:
   struct Klu;  // KLU's objects (klu.h stays out of this header)
   std::unique_ptr<Klu> klu_;
   bool allowSplit_;
-  std::unique_ptr<SplitLu> split_;  // K in two halves (large meshes), while its factors stay sound
+  std::unique_ptr<SplitLu> split_;  // K in two halves (large meshes), while the split can serve K
+  bool splitFactored_ = false;      // the current factors are split_'s
 
   // Values of the last Jacobian and factorisation.
   std::vector<double> j_;  // J's values

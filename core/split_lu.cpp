@@ -2,29 +2,45 @@
 
 #include <camd.h>
 #include <klu.h>
+#ifdef __linux__
+#include <sched.h>
+#endif
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <limits>
+#include <system_error>
 #include <thread>
+#include <utility>
 
 namespace rheo {
 namespace {
 
 // Below this many unknowns one KLU factorisation is cheap, and the split's fixed costs (the dense
 // separator, two hand-offs between the threads per solve) would show. Set 1's first 2 s on finer
-// meshes, split against whole: 919 nodes (1 838 unknowns) 0.19 s against 0.20 s, 1 951 nodes 0.48 s
-// against 0.58 s, 4 921 nodes 1.5 s against 2.4 s.
+// meshes (0.006 kg a node), split against whole, in a quiet hour: 919 nodes (1 838 unknowns) 0.19 s
+// against 0.20 s, 1 951 nodes 0.48 s against 0.58 s, 4 921 nodes 1.40-1.42 s against 2.24-2.29 s.
 constexpr int kMinUnknowns = 1500;
 // A separator larger than this share of the unknowns makes the dense part too costly.
 constexpr int kMaxSeparatorShare = 8;  // |S| <= n / 8
 // Soundness of a half's factors, as ReducedNewtonSolver tests K's own (condition estimate, growth).
 const double kMinCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
 constexpr double kMinGrowth = 0.1;
+
+// The cores this process may run on (its affinity mask; std::thread::hardware_concurrency counts the
+// machine's). A container's CPU quota is not seen.
+int usableCores() {
+#ifdef __linux__
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
+#endif
+  return static_cast<int>(std::thread::hardware_concurrency());
+}
 
 // KLU keeps each column of L and U as its row indices (ints) followed by its values, in doubles.
 int indexUnits(int length) { return static_cast<int>((sizeof(int) * static_cast<size_t>(length) + 7) / 8); }
@@ -46,10 +62,8 @@ struct SplitLu::Half {
   bool partialPivoting = false;  // KLU's diagonal preference grew the pivots once: not used again
   // The trailing S x S blocks of L (unit lower) and U, and their product, in KLU's pivotal order.
   Eigen::MatrixXd lss, uss, product;
-  std::vector<double> y;     // solve workspace: the half's unknowns in pivotal order
-  Eigen::VectorXd coupling;  // forward solve: L_SS w, this half's part of the separator's right side
-  Eigen::VectorXd permuted;  // back solve: x_S in this half's column order
-  bool ok = false;
+  std::vector<double> y;  // solve workspace: the half's unknowns in pivotal order
+  Outcome outcome = Outcome::Unsound;
 
   Half() { klu_defaults(&common); }
   ~Half() {
@@ -104,18 +118,31 @@ struct SplitLu::Worker {
     for (;;) {
       seen = awaitChange(posted, seen);
       if (stop) return;
-      (*job)(1);
+      try {
+        (*job)(1);
+      } catch (...) {  // handed to the caller once both halves have ended
+        failure = std::current_exception();
+      }
       done.store(seen, std::memory_order_release);
       done.notify_one();
     }
   }
+  // Half 0 here, half 1 on the worker; returns (or throws what either threw) once both have ended.
   void runBoth(const std::function<void(int)>& f) {
     job = &f;
     const unsigned ticket = posted.fetch_add(1, std::memory_order_acq_rel) + 1;
     posted.notify_one();
-    f(0);
+    std::exception_ptr own;
+    try {
+      f(0);
+    } catch (...) {
+      own = std::current_exception();
+    }
     for (unsigned d = done.load(std::memory_order_acquire); d != ticket;) d = awaitChange(done, d);
+    if (own) std::rethrow_exception(own);
+    if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
   }
+  std::exception_ptr failure;  // the worker's, published by `done`
 };
 
 SplitLu::SplitLu() : schur_(std::make_unique<Dense>()) {
@@ -211,12 +238,11 @@ std::unique_ptr<SplitLu> SplitLu::analyse(int n, const std::vector<int>& columnS
       half.order.resize(half.size());
       double control[CAMD_CONTROL], info[CAMD_INFO];
       camd_defaults(control);
-      if (camd_order(half.size(), half.bp.data(), half.bi.data(), half.order.data(), control, info,
-                     constraint.data()) != CAMD_OK)
-        return nullptr;
-      for (int k = 0; k < half.nd; ++k)
-        if (half.order[k] >= half.nd) return nullptr;
-      cost = std::max(cost, 2.0 * info[CAMD_NMULTSUBS_LU] + info[CAMD_NDIV]);
+      bool ordered = camd_order(half.size(), half.bp.data(), half.bi.data(), half.order.data(), control, info,
+                                constraint.data()) == CAMD_OK;
+      for (int k = 0; k < half.nd && ordered; ++k) ordered = half.order[k] < half.nd;
+      cost = ordered ? std::max(cost, 2.0 * info[CAMD_NMULTSUBS_LU] + info[CAMD_NDIV])
+                     : std::numeric_limits<double>::infinity();
     }
     cost += 2.0 / 3.0 * std::pow(static_cast<double>(ns), 3.0);  // the dense separator
     if (cost < bestCost) {
@@ -232,54 +258,81 @@ std::unique_ptr<SplitLu> SplitLu::analyse(int n, const std::vector<int>& columnS
     if (!half->symbolic) return nullptr;
   }
   Dense& d = *best->schur_;
-  for (int j : best->separator_)
-    d.diagonalAt.push_back(static_cast<int>(
-        std::lower_bound(rows.begin() + columnStart[j], rows.begin() + columnStart[j + 1], j) -
-        rows.begin()));
-  for (size_t a = 0; a < best->separator_.size(); ++a)
-    if (rows[d.diagonalAt[a]] != best->separator_[a]) return nullptr;  // K needs its diagonal
-  if (std::thread::hardware_concurrency() > 1) best->worker_ = std::make_unique<Worker>();
+  for (int j : best->separator_) {
+    const auto begin = rows.begin() + columnStart[j], end = rows.begin() + columnStart[j + 1];
+    const auto at = std::lower_bound(begin, end, j);
+    if (at == end || *at != j) return nullptr;  // half 1 borders with K's diagonal on S
+    d.diagonalAt.push_back(static_cast<int>(at - rows.begin()));
+  }
+  if (usableCores() > 1) {
+    try {
+      best->worker_ = std::make_unique<Worker>();
+    } catch (const std::system_error&) {  // no thread to be had: the halves one after the other
+    }
+  }
   return best;
 }
 
-bool SplitLu::factorHalf(int h, const double* values, bool checkGrowth) {
+SplitLu::Outcome SplitLu::factorHalf(int h, const double* values, bool checkGrowth) {
   Half& half = *halves_[h];
   for (size_t k = 0; k < half.source.size(); ++k) half.bx[k] = values[half.source[k]];
   const auto conditioned = [&half] {
     return klu_rcond(half.symbolic, half.numeric, &half.common) == 1 && half.common.rcond >= kMinCondition;
   };
-  const auto lowGrowth = [&half] {
-    return klu_rgrowth(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, half.numeric,
-                       &half.common) == 1 &&
-           half.common.rgrowth >= kMinGrowth;
-  };
+  const auto lowGrowth = [&half] { return dGrowth(half) >= kMinGrowth; };
   // ReducedNewtonSolver's policy for K whole (its factorK): the old pivot order while it stays sound;
   // afresh with KLU's diagonal preference, then with plain partial pivoting when that grows the pivots
   // (from then on for this half). A pivot of D's columns taken from an S row would mix the halves:
-  // refused, and refused factors are not kept (a refactorisation would reuse their pivots).
+  // refused. Unsound or refused factors are not kept (a refactorisation would reuse their pivots).
   if (half.numeric &&
       klu_refactor(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, half.numeric,
                    &half.common) == 1 &&
       conditioned() && (!checkGrowth || lowGrowth())) {
-    return extractTrailing(half);
+    extractTrailing(half);
+    return Outcome::Sound;
   }
   for (;;) {
     if (half.numeric) klu_free_numeric(&half.numeric, &half.common);
     half.common.tol = half.partialPivoting ? 1.0 : 0.001;
     half.numeric = klu_factor(half.bp.data(), half.bi.data(), half.bx.data(), half.symbolic, &half.common);
-    if (!half.numeric) return false;
+    if (!half.numeric) return Outcome::Unsound;  // singular (KLU freed its factors)
     bool pivotsInD = half.common.status == KLU_OK;
     for (int k = 0; k < half.nd && pivotsInD; ++k) pivotsInD = half.numeric->Pnum[k] < half.nd;
     if (pivotsInD && conditioned() && (half.partialPivoting || lowGrowth())) break;
     klu_free_numeric(&half.numeric, &half.common);
-    if (half.partialPivoting || !pivotsInD) return false;
+    if (!pivotsInD) return Outcome::Refused;
+    if (half.partialPivoting) return Outcome::Unsound;
     half.partialPivoting = true;
   }
   if (klu_flops(half.symbolic, half.numeric, &half.common) == 1) half.flops = half.common.flops;
-  return extractTrailing(half);
+  extractTrailing(half);
+  return Outcome::Sound;
 }
 
-bool SplitLu::extractTrailing(Half& half) {
+// KLU's reciprocal pivot growth (klu_rgrowth) over D's columns only: min over them of the largest scaled
+// entry of B's column over the largest of U's. The separator's columns end in the Schur complement, whose
+// entries may well exceed B's there (half 1 borders with diag(A_SS) only); the dense LU of S pivots them.
+double SplitLu::dGrowth(const Half& half) {
+  const klu_numeric& f = *half.numeric;
+  std::vector<double> rowScale(half.size(), 1.0);  // by B's row (KLU keeps them in pivotal order)
+  if (f.Rs)
+    for (int k = 0; k < half.size(); ++k) rowScale[f.Pnum[k]] = f.Rs[k];
+  const double* lu = half.lu();
+  const double* udiag = static_cast<const double*>(f.Udiag);
+  const int* q = half.symbolic->Q;
+  double growth = 1.0;
+  for (int k = 0; k < half.nd; ++k) {
+    double largestB = 0.0, largestU = std::abs(udiag[k]);
+    for (int p = half.bp[q[k]]; p < half.bp[q[k] + 1]; ++p)
+      largestB = std::max(largestB, std::abs(half.bx[p]) / rowScale[half.bi[p]]);
+    const double* ux = lu + f.Uip[k] + indexUnits(f.Ulen[k]);
+    for (int r = 0; r < f.Ulen[k]; ++r) largestU = std::max(largestU, std::abs(ux[r]));
+    if (largestU > 0.0) growth = std::min(growth, largestB / largestU);
+  }
+  return growth;
+}
+
+void SplitLu::extractTrailing(Half& half) {
   // The trailing blocks: columns nd.. of L (rows below the diagonal, all in S) and of U (rows in S).
   const int nd = half.nd, ns = half.ns;
   half.lss.setIdentity(ns, ns);
@@ -297,18 +350,22 @@ bool SplitLu::extractTrailing(Half& half) {
     half.uss(k - nd, k - nd) = udiag[k];
   }
   half.product.noalias() = half.lss.triangularView<Eigen::UnitLower>() * half.uss;
-  return true;
 }
 
-bool SplitLu::factor(const double* values, bool checkGrowth) {
-  const std::function<void(int)> job = [&](int h) { halves_[h]->ok = factorHalf(h, values, checkGrowth); };
+SplitLu::Outcome SplitLu::factor(const double* values, bool checkGrowth) {
+  const std::function<void(int)> job = [&](int h) {
+    halves_[h]->outcome = factorHalf(h, values, checkGrowth);
+  };
   if (worker_) {
     worker_->runBoth(job);
   } else {
     job(0);
     job(1);
   }
-  if (!halves_[0]->ok || !halves_[1]->ok) return false;
+  for (const auto& half : halves_)
+    if (half->outcome == Outcome::Refused) return Outcome::Refused;
+  for (const auto& half : halves_)
+    if (half->outcome != Outcome::Sound) return Outcome::Unsound;
   // S = sum over the halves of R_S P_S^T (L_SS U_SS) Q_S^T, less the diagonal half 1 was bordered with.
   Dense& d = *schur_;
   const int ns = static_cast<int>(separator_.size());
@@ -324,7 +381,7 @@ bool SplitLu::factor(const double* values, bool checkGrowth) {
   }
   for (int a = 0; a < ns; ++a) d.s(a, a) -= values[d.diagonalAt[a]];
   d.lu.compute(d.s);
-  return d.lu.rcond() >= kMinCondition;
+  return d.lu.rcond() >= kMinCondition ? Outcome::Sound : Outcome::Unsound;
 }
 
 void SplitLu::forwardHalf(int h, const double* b) {
@@ -334,9 +391,10 @@ void SplitLu::forwardHalf(int h, const double* b) {
   const int* p = half.numeric->Pnum;
   for (int k = 0; k < nd; ++k) half.y[k] = b[half.unknowns[p[k]]] / half.scale(k);
   std::fill(half.y.begin() + nd, half.y.end(), 0.0);
-  // L y = y (unit lower, by columns)
+  // L y = y over D's columns (unit lower, by columns). S's right side is 0 here, so its part becomes
+  // -L_Sd z, and -A_Sd A_dd^-1 b_d = R_S P_S^T (-L_Sd z): solve() adds it to S's right side.
   const double* lu = half.lu();
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < nd; ++k) {
     const double yk = half.y[k];
     if (yk == 0.0) continue;
     const int len = half.numeric->Llen[k];
@@ -344,23 +402,25 @@ void SplitLu::forwardHalf(int h, const double* b) {
     const double* lx = lu + half.numeric->Lip[k] + indexUnits(len);
     for (int q = 0; q < len; ++q) half.y[li[q]] -= lx[q] * yk;
   }
-  // With S's right side 0 its part is w = -L_SS^-1 L_Sd z, and -A_Sd A_dd^-1 b_d = R_S P_S^T L_SS w.
-  half.coupling.noalias() = half.lss.triangularView<Eigen::UnitLower>() *
-                            Eigen::Map<const Eigen::VectorXd>(half.y.data() + nd, half.ns);
 }
 
 void SplitLu::backHalf(int h, double* b) {
   Half& half = *halves_[h];
   const int nd = half.nd, n = half.size();
   const int* q = half.symbolic->Q;
-  half.permuted.resize(half.ns);
-  for (int l = 0; l < half.ns; ++l) half.permuted[l] = schur_->x[q[nd + l] - nd];
-  Eigen::Map<Eigen::VectorXd>(half.y.data() + nd, half.ns).noalias() =
-      half.uss.triangularView<Eigen::Upper>() * half.permuted;
-  // U y = y (upper, by columns, diagonal apart)
   const double* lu = half.lu();
+  // x_d = U_dd^-1 (z - U_dS x_S): x_S in this half's column order, its U columns applied to D's rows only.
+  for (int k = n - 1; k >= nd; --k) {
+    const double xk = schur_->x[q[k] - nd];
+    const int len = half.numeric->Ulen[k];
+    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
+    const double* ux = lu + half.numeric->Uip[k] + indexUnits(len);
+    for (int r = 0; r < len; ++r)
+      if (ui[r] < nd) half.y[ui[r]] -= ux[r] * xk;
+  }
+  // U_dd y = y (upper, by columns, diagonal apart)
   const double* udiag = static_cast<const double*>(half.numeric->Udiag);
-  for (int k = n - 1; k >= 0; --k) {
+  for (int k = nd - 1; k >= 0; --k) {
     const double yk = half.y[k] /= udiag[k];
     const int len = half.numeric->Ulen[k];
     const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
@@ -387,7 +447,7 @@ void SplitLu::solve(double* b) {
   for (const auto& half : halves_) {
     const int nd = half->nd;
     const int* p = half->numeric->Pnum;
-    for (int k = 0; k < ns; ++k) d.rhs[p[nd + k] - nd] += half->scale(nd + k) * half->coupling[k];
+    for (int k = 0; k < ns; ++k) d.rhs[p[nd + k] - nd] += half->scale(nd + k) * half->y[nd + k];
   }
   d.x = d.lu.solve(d.rhs);
   both([&](int h) { backHalf(h, b); });
@@ -395,5 +455,6 @@ void SplitLu::solve(double* b) {
 }
 
 double SplitLu::halfFlops(int half) const { return halves_[half]->flops; }
+bool SplitLu::partialPivoting(int half) const { return halves_[half]->partialPivoting; }
 
 }  // namespace rheo

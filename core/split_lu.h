@@ -15,7 +15,7 @@
 //
 // The triangular solves and the trailing blocks read KLU's factors through klu_numeric's public
 // fields (Lip, Llen, Uip, Ulen, LUbx, Udiag): each column's row indices, then its values.
-// tst_split_lu checks the solutions against KLU's own klu_solve.
+// tst_split_lu checks the solutions against Eigen's SparseLU.
 #include <memory>
 #include <vector>
 
@@ -31,26 +31,33 @@ public:
   SplitLu(const SplitLu&) = delete;
   SplitLu& operator=(const SplitLu&) = delete;
 
+  enum class Outcome {
+    Sound,    // factored; solve() may be called
+    Unsound,  // singular or ill-conditioned (a half or the separator) at these values
+    Refused,  // a half would need a pivot from the separator's rows: the split cannot serve this matrix
+  };
   /// Factors the matrix with these values (the analysed pattern). The pivot order of the first
   /// factorisation is kept while its factors stay sound: the condition estimate, and with checkGrowth
-  /// the pivot growth too. False when no sound factorisation with the split exists (the caller then
-  /// factors K whole).
-  bool factor(const double* values, bool checkGrowth = true);
-  /// Solves K x = b in place, for the K of the last successful factor().
+  /// the pivot growth too.
+  Outcome factor(const double* values, bool checkGrowth = true);
+  /// Solves K x = b in place; only after a factor() that was Sound (others leave no usable factors).
   void solve(double* b);
 
   /// K's indices of the separator's unknowns.
   const std::vector<int>& separator() const { return separator_; }
   int separatorSize() const { return static_cast<int>(separator_.size()); }
-  /// Flops of the last factorisation of each half, as KLU counts them.
+  /// Flops of the last factorisation afresh of each half, as KLU counts them.
   double halfFlops(int half) const;
+  /// The half had to use plain partial pivoting (KLU's diagonal preference grew its pivots).
+  bool partialPivoting(int half) const;
 
 private:
   struct Half;
   struct Worker;
   SplitLu();
-  bool factorHalf(int half, const double* values, bool checkGrowth);
-  static bool extractTrailing(Half& half);
+  Outcome factorHalf(int half, const double* values, bool checkGrowth);
+  static void extractTrailing(Half& half);
+  static double dGrowth(const Half& half);
   void forwardHalf(int half, const double* b);
   void backHalf(int half, double* b);
 

@@ -132,7 +132,7 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   im.J.makeCompressed();
   im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
   if (options.secondOrderSize > 0 && std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) {
-    im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize);
+    im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize, options.splitLargeK);
     im.LS = SUNLinSolNewEmpty(im.ctx);
     im.LS->content = &im;
     im.LS->ops->gettype = &Impl::reducedType;

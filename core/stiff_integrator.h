@@ -36,6 +36,9 @@ public:
     /// (core/reduced_newton_solver.h). 0, or the environment variable RHEOSHAPE_FULL_NEWTON set (for
     /// comparisons): KLU on the whole system.
     int secondOrderSize = 0;
+    /// With the reduced solve: factor a large K as two halves on two threads (core/split_lu.h); false
+    /// for comparisons.
+    bool splitLargeK = true;
   };
 
   StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options);

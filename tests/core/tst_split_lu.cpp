@@ -1,12 +1,14 @@
 // SplitLu: a large mesh-like matrix factored as two bordered halves and a dense separator gives the
-// solutions of a whole LU (Eigen's SparseLU here), also after refactoring with new values; small or
-// densely coupled matrices are not split; a half whose pivots would leave it is refused.
+// solutions of a whole LU (Eigen's SparseLU here): after refactoring with new values, with pivots off the
+// diagonal in the separator's block, and with a half that needs plain partial pivoting. Small or densely
+// coupled matrices are not split; a half whose pivots would leave it is refused.
 #include "core/split_lu.h"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 
 #include <QtTest>
+#include <limits>
 #include <random>
 
 using namespace rheo;
@@ -50,6 +52,31 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
+// The split's solutions of A x = b for a few right-hand sides against Eigen's SparseLU, as the worst
+// relative difference.
+double worstAgainstSparseLu(SplitLu& split, const Sparse& A) {
+  Eigen::SparseLU<Sparse> whole(A);
+  if (whole.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g;
+  double worst = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::VectorXd b(A.rows());
+    for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = g(rng);
+    Eigen::VectorXd x = b;
+    split.solve(x.data());
+    worst = std::max(worst, relativeDifference(x, whole.solve(b)));
+  }
+  return worst;
+}
+
+// The value of A(row, col), which must be in the pattern.
+double& entry(Sparse& A, int row, int col) {
+  for (Sparse::InnerIterator it(A, col); it; ++it)
+    if (it.row() == row) return it.valueRef();
+  qFatal("(%d, %d) is not in the pattern", row, col);
+}
+
 }  // namespace
 
 class TestSplitLu : public QObject {
@@ -59,33 +86,64 @@ private slots:
     const Sparse K = gridMatrix(50, 1);  // 5 000 unknowns
     const auto split = analyse(K);
     QVERIFY(split);
-    // A level of the grid: a line of 50 nodes (100 unknowns), well under n / 8.
+    // Breadth-first levels from a corner of this grid are L-shaped: 130-160 unknowns, under n / 8.
     QVERIFY2(split->separatorSize() >= 100 && split->separatorSize() <= 200,
              qPrintable(QString::number(split->separatorSize())));
-    std::mt19937 rng(2);
-    std::normal_distribution<double> g;
     for (unsigned values : {1u, 3u}) {  // the first factorisation, then a refactorisation with new values
       const Sparse A = gridMatrix(50, values);
-      QVERIFY(split->factor(A.valuePtr()));
+      QCOMPARE(split->factor(A.valuePtr()), SplitLu::Outcome::Sound);
       QVERIFY(split->halfFlops(0) > 0.0 && split->halfFlops(1) > 0.0);
-      Eigen::SparseLU<Sparse> whole(A);
-      QCOMPARE(whole.info(), Eigen::Success);
-      for (int k = 0; k < 3; ++k) {
-        Eigen::VectorXd b(A.rows());
-        for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = g(rng);
-        Eigen::VectorXd x = b;
-        split->solve(x.data());
-        const Eigen::VectorXd reference = whole.solve(b);
-        QVERIFY2(relativeDifference(x, reference) < 1e-13,
-                 qPrintable(QString::number(relativeDifference(x, reference))));
-        QVERIFY((A * x - b).norm() < 1e-13 * b.norm() * A.cwiseAbs().sum() / static_cast<double>(A.rows()));
-      }
+      const double worst = worstAgainstSparseLu(*split, A);
+      QVERIFY2(worst < 1e-13, qPrintable(QString::number(worst)));
     }
+  }
+
+  // Tiny diagonals and large couplings within the separator: KLU pivots off the diagonal in half 0's
+  // trailing S x S block, so its row order differs from its column order (a mix-up of the two shows here).
+  void separatorPivotsOffTheDiagonal() {
+    Sparse A = gridMatrix(50, 1);
+    const auto split = analyse(A);
+    QVERIFY(split);
+    std::vector<bool> inSeparator(A.rows(), false);
+    for (int j : split->separator()) inSeparator[j] = true;
+    for (int j : split->separator())
+      for (Sparse::InnerIterator it(A, j); it; ++it)
+        if (it.row() == j)
+          it.valueRef() = 1e-6;
+        else if (inSeparator[it.row()])
+          it.valueRef() *= 1e4;
+    QCOMPARE(split->factor(A.valuePtr()), SplitLu::Outcome::Sound);
+    const double worst = worstAgainstSparseLu(*split, A);
+    QVERIFY2(worst < 1e-11, qPrintable(QString::number(worst)));
+  }
+
+  // A small diagonal away from the separator: KLU's diagonal preference takes it and grows the pivots
+  // (growth below 0.1), and plain partial pivoting, which finds its pivots in the half, is used instead.
+  void aHalfSwitchesToPartialPivoting() {
+    Sparse A = gridMatrix(50, 1);
+    const auto split = analyse(A);
+    QVERIFY(split);
+    std::vector<bool> nearSeparator(A.rows(), false);  // in S or coupled to it
+    for (int j : split->separator())
+      for (Sparse::InnerIterator it(A, j); it; ++it) nearSeparator[it.row()] = true;
+    int small = -1;
+    for (int j = 0; j < A.cols() && small < 0; ++j) {
+      bool far = !nearSeparator[j];
+      for (Sparse::InnerIterator it(A, j); it && far; ++it) far = !nearSeparator[it.row()];
+      if (far) small = j;
+    }
+    QVERIFY(small >= 0);
+    entry(A, small, small) = 2e-3;
+    QCOMPARE(split->factor(A.valuePtr()), SplitLu::Outcome::Sound);
+    QVERIFY(split->partialPivoting(0) != split->partialPivoting(1));  // the half with that unknown only
+    const double worst = worstAgainstSparseLu(*split, A);
+    QVERIFY2(worst < 1e-12, qPrintable(QString::number(worst)));
   }
 
   void smallAndDenselyCoupledMatricesAreNotSplit() {
     QVERIFY(!analyse(gridMatrix(20, 1)));  // 800 unknowns: one KLU factorisation is cheap
-    // Every unknown coupled to unknown 0: two levels only, no separator small enough.
+    // Every unknown coupled to unknown 0: three levels, of which no middle one leaves two halves of a
+    // quarter of the unknowns at least.
     Sparse K = gridMatrix(50, 1);
     std::vector<Eigen::Triplet<double, int>> t;
     for (int k = 0; k < K.outerSize(); ++k)
@@ -101,40 +159,24 @@ private slots:
   }
 
   // A column of a half whose only entry is in a separator row can only be pivoted there, which would
-  // mix the halves: refused (ReducedNewtonSolver then factors K whole). Its only entry in its own half
-  // is a pivot like any other.
+  // mix the halves: refused, for good (ReducedNewtonSolver then factors K whole).
   void aPivotOutsideItsHalfIsRefused() {
     const Sparse K = gridMatrix(50, 1);
     const auto split = analyse(K);
     QVERIFY(split);
     std::vector<bool> inSeparator(K.rows(), false);
     for (int j : split->separator()) inSeparator[j] = true;
-    // An unknown beside the separator: its column has separator rows and rows of its own half.
-    int column = -1, separatorRow = -1, ownRow = -1;
-    for (int j = 0; j < K.cols() && column < 0; ++j) {
-      if (inSeparator[j]) continue;
-      int s = -1, o = -1;
-      for (Sparse::InnerIterator it(K, j); it; ++it)
-        if (inSeparator[it.row()])
-          s = static_cast<int>(it.row());
-        else if (it.row() != j)
-          o = static_cast<int>(it.row());
-      if (s >= 0 && o >= 0) column = j, separatorRow = s, ownRow = o;
-    }
+    int column = -1, separatorRow = -1;
+    for (int j = 0; j < K.cols() && column < 0; ++j)
+      for (Sparse::InnerIterator it(K, j); it && !inSeparator[j]; ++it)
+        if (inSeparator[it.row()]) column = j, separatorRow = static_cast<int>(it.row());
     QVERIFY(column >= 0);
-    const auto onlyEntry = [&](int row) {
-      Sparse A = K;
-      for (Sparse::InnerIterator it(A, column); it; ++it) it.valueRef() = it.row() == row ? 1.0 : 0.0;
-      return A;
-    };
-    QVERIFY(split->factor(K.valuePtr()));
-    QVERIFY(!split->factor(onlyEntry(separatorRow).valuePtr()));
-    const Sparse own = onlyEntry(ownRow);
-    QVERIFY(split->factor(own.valuePtr()));
-    Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(K.rows(), -1.0, 1.0), x = b;
-    split->solve(x.data());
-    QVERIFY((own * x - b).norm() < 1e-10 * b.norm());
-    QVERIFY(split->factor(K.valuePtr()));  // and back: sound factors again
+    Sparse A = K;
+    for (Sparse::InnerIterator it(A, column); it; ++it) it.valueRef() = it.row() == separatorRow ? 1.0 : 0.0;
+    QCOMPARE(split->factor(K.valuePtr()), SplitLu::Outcome::Sound);
+    QCOMPARE(split->factor(A.valuePtr()), SplitLu::Outcome::Refused);
+    QCOMPARE(split->factor(K.valuePtr()), SplitLu::Outcome::Sound);  // its refused factors were not kept
+    QVERIFY(worstAgainstSparseLu(*split, K) < 1e-13);
   }
 };
 

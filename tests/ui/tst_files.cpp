@@ -276,7 +276,7 @@ private slots:
     QVERIFY(!icon.isNull());
     const QImage image = icon.pixmap(QSize(128, 128)).toImage().convertToFormat(QImage::Format_ARGB32);
     QCOMPARE(image.size(), QSize(128, 128));
-    // The dough blob's lit side, the gradient's middle stop #f2cd88, near (52, 50) of the 128-unit drawing.
+    // Inside the dough blob, 12 units below its gradient's centre (52, 50): between its first two stops.
     const QColor dough = image.pixelColor(52, 62);
     QVERIFY2(dough.alpha() == 255 && dough.red() > dough.green() && dough.green() > dough.blue() &&
                  dough.blue() < 200,
