@@ -92,7 +92,7 @@ struct PickAndPlaceEngine::Dough {
   std::unique_ptr<GripperSchedule> schedule;
 };
 
-PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
+PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode, const EngineChecks& checks)
     : scenario_(sc), recordFrames_(mode != SetupMode::Batch), dough_(std::make_unique<Dough>()) {
   const GripperSpec& g = scenario_.gripper;
   // Run and Batch: a work cell that cannot work throws. Preview (editors): it is only marked, so it can be
@@ -139,8 +139,11 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
     const ContactGeometry c =
         fingerBoundaryContact(restBoundary_, finger.centre, g.fingertipRadius, kQueryMargin);
     if ((c.found && c.separation <= 0.0) || insidePolygon(restBoundary_, finger.centre))
-      problem("gripper.open_radius_m", "the open fingers overlap the object (finger " + std::to_string(f) +
-                                           " at " + formatNumber(g.openRadius, 4) + " m from its centre)");
+      // (The message starts as a std::string: GCC 12 sees a false out-of-bounds copy in the inlined
+      // `const char* + std::string&&` here, -Warray-bounds.)
+      problem("gripper.open_radius_m", std::string("the open fingers overlap the object (finger ") +
+                                           std::to_string(f) + " at " + formatNumber(g.openRadius, 4) +
+                                           " m from its centre)");
     double best = -2.0;
     for (int b : mesh_.boundary) {
       const double cosine = (mesh_.nodes[b] - restCentroid_).normalized().dot(finger.axis);
@@ -174,7 +177,7 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode)
   options.absTol = Eigen::VectorXd::Constant(dough_->dynamics->size(), is.absTolPosition);
   // The dough has the mechanical structure the reduced Newton solve needs (the fingers' loads do not
   // enter the Jacobian): 2N unknowns instead of 4N + NE.
-  options.secondOrderSize = 2 * mesh_.nodeCount();
+  options.secondOrderSize = checks.wholeNewton ? 0 : 2 * mesh_.nodeCount();
   Dough* dough = dough_.get();
   const double nodeMass = scenario_.plant.nodeMass;
   dough_->integrator = std::make_unique<StiffIntegrator>(
@@ -629,8 +632,9 @@ Snapshot PickAndPlaceEngine::snapshot() const {
   return s;
 }
 
-std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode) {
-  return std::make_unique<PickAndPlaceEngine>(scenario, mode);
+std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode,
+                                               const EngineChecks& checks) {
+  return std::make_unique<PickAndPlaceEngine>(scenario, mode, checks);
 }
 
 double minimumHoldingGripForce(const Scenario& scenario, double lo, double hi, double tolerance) {

@@ -64,7 +64,7 @@ struct GraspStatistics {
 /// The engine behind Simulation for ScenarioType::PickAndPlace (also used alone by tests).
 class PickAndPlaceEngine final : public Engine {
 public:
-  PickAndPlaceEngine(const Scenario& scenario, SetupMode mode);
+  PickAndPlaceEngine(const Scenario& scenario, SetupMode mode, const EngineChecks& checks = {});
   ~PickAndPlaceEngine() override;
 
   const Scenario& scenario() const override { return scenario_; }

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -27,7 +26,8 @@ constexpr double kRelativeForceTolerance = 1e-12;
 
 ShapingRecorder::ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts,
                                  const CoupledDynamics& dynamics, const std::vector<Vec2>& desiredPolygon,
-                                 double desiredArea, double nodeMass, double samplePeriod, Recording& out)
+                                 double desiredArea, double nodeMass, double samplePeriod, Recording& out,
+                                 bool fitLongSteps)
     : mesh_(mesh),
       contacts_(contacts),
       dynamics_(dynamics),
@@ -36,7 +36,7 @@ ShapingRecorder::ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& c
       samplePeriod_(samplePeriod),
       out_(out),
       boundaryDistance_(std::make_unique<BoundaryDistance>(desiredPolygon)),
-      fitAllowed_(std::getenv("RHEOSHAPE_EXACT_SAMPLES") == nullptr),
+      fitAllowed_(fitLongSteps),
       fitTn_(std::numeric_limits<double>::quiet_NaN()) {
   forcesBegin_ = kSquaredDistances + static_cast<int>(mesh_.boundary.size());
   fields_.assign(static_cast<size_t>(forcesBegin_) + 2 * contacts_.size(), 0.0);

@@ -11,8 +11,8 @@
 // A long step (after Set 1's first seconds, up to 2 s and 200 samples each) takes its samples from a fit
 // instead (core/step_fit.h): the sample's quantities exactly at 2 q + 1 points of a step of order q,
 // and the polynomial of degree 2 q through them at every sample. Why that is exact but for rounding, and
-// where it is not used, is in shaping_recorder.cpp. The environment variable RHEOSHAPE_EXACT_SAMPLES turns it
-// off (for comparisons).
+// where it is not used, is in shaping_recorder.cpp. EngineChecks::exactSamples turns it off (for
+// comparisons).
 #include "core/recording.h"
 #include "core/simulation.h"
 #include "core/step_fit.h"
@@ -37,10 +37,11 @@ public:
   };
 
   /// Everything referred to must outlive the recorder; samples and frames are appended to `out`.
-  /// samplePeriod (s) decides which steps are long enough for a fit.
+  /// samplePeriod (s) decides which steps are long enough for a fit; fitLongSteps false evaluates
+  /// every sample exactly (for comparisons).
   ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& contacts, const CoupledDynamics& dynamics,
                   const std::vector<Vec2>& desiredPolygon, double desiredArea, double nodeMass,
-                  double samplePeriod, Recording& out);
+                  double samplePeriod, Recording& out, bool fitLongSteps = true);
   ~ShapingRecorder();
   ShapingRecorder(const ShapingRecorder&) = delete;
   ShapingRecorder& operator=(const ShapingRecorder&) = delete;
@@ -96,7 +97,7 @@ private:
   Eigen::MatrixXd accelerationPolynomial_;
 
   // The fit of the current step (fitTn_: its end, s; NaN for none) and whether it is used.
-  bool fitAllowed_;  // RHEOSHAPE_EXACT_SAMPLES unset
+  bool fitAllowed_;  // fitLongSteps
   StepFit fit_;
   double fitTn_;
   bool fitUsed_ = false;

@@ -37,7 +37,7 @@ std::string armName(int c, const Contact& contact) {
 
 class ShapingEngine final : public Engine {
 public:
-  ShapingEngine(const Scenario& scenario, SetupMode mode);
+  ShapingEngine(const Scenario& scenario, SetupMode mode, const EngineChecks& checks);
 
   const Scenario& scenario() const override { return scenario_; }
   const Mesh& mesh() const override { return mesh_; }
@@ -91,7 +91,7 @@ private:
   RunStatus advanceSteps(double t);  // advanceTo() but for the recording's last samples
 };
 
-ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode)
+ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode, const EngineChecks& checks)
     : scenario_(sc), recordFrames(mode != SetupMode::Batch) {
   std::unique_ptr<ClosedCurve> initial;
   try {
@@ -217,7 +217,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode)
   StiffIntegrator::Options options;
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
-  options.secondOrderSize = 2 * mesh_.nodeCount();  // the reduced Newton solve: 2N unknowns
+  options.secondOrderSize = checks.wholeNewton ? 0 : 2 * mesh_.nodeCount();  // reduced: 2N unknowns
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
   options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount())
       .setConstant(is.absTolPosition / 1.0);
@@ -235,7 +235,8 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode)
     if (recordFrames) recording_.frames.reserve(expected(is.framePeriod));
   }
   recorder = std::make_unique<ShapingRecorder>(mesh_, contacts_, *dynamics, desiredPolygon_, desiredArea_,
-                                               scenario_.plant.nodeMass, is.samplePeriod, recording_);
+                                               scenario_.plant.nodeMass, is.samplePeriod, recording_,
+                                               !checks.exactSamples);
   polynomial.components = recorder->components();
   // Before the first step the polynomial does not exist: the rest state and f(y) give the sample.
   const Eigen::VectorXd rest = dynamics->restState();
@@ -333,13 +334,14 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
   return status_;
 }
 
-std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode) {
-  return std::make_unique<ShapingEngine>(scenario, mode);
+std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode,
+                                          const EngineChecks& checks) {
+  return std::make_unique<ShapingEngine>(scenario, mode, checks);
 }
 
-Simulation::Simulation(const Scenario& scenario, SetupMode mode)
-    : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode)
-                                                          : makeShapingEngine(scenario, mode)) {}
+Simulation::Simulation(const Scenario& scenario, SetupMode mode, const EngineChecks& checks)
+    : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode, checks)
+                                                          : makeShapingEngine(scenario, mode, checks)) {}
 Simulation::Simulation(std::unique_ptr<Engine> engine) : engine_(std::move(engine)) {}
 Simulation::~Simulation() = default;
 const Scenario& Simulation::scenario() const { return engine_->scenario(); }

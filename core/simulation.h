@@ -44,6 +44,13 @@ struct WorkCellGeometry {
 /// (Contact::reachable = false) so it can be drawn, and advanceTo() refuses to run.
 enum class SetupMode { Run, Batch, Preview };
 
+/// The engine's shortcuts turned off, for comparisons (tests): the results agree with the defaults to
+/// rounding (DESIGN.md, steps 4 and "The Newton solve").
+struct EngineChecks {
+  bool exactSamples = false;  // every sample evaluated exactly: no fits of long steps (core/step_fit.h)
+  bool wholeNewton = false;   // KLU on the whole Newton system instead of the reduced one
+};
+
 /// The current state in a form for drawing and checking.
 struct Snapshot {
   double t = 0.0;                           // s
@@ -80,15 +87,18 @@ public:
   virtual const WorkCellGeometry* workCell() const { return nullptr; }
 };
 
-std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode);
+std::unique_ptr<Engine> makeShapingEngine(const Scenario& scenario, SetupMode mode,
+                                          const EngineChecks& checks = {});
 /// Defined in core/pick_and_place.cpp.
-std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode);
+std::unique_ptr<Engine> makePickAndPlaceEngine(const Scenario& scenario, SetupMode mode,
+                                               const EngineChecks& checks = {});
 
 class Simulation {
 public:
   /// Builds mesh, arms and plan. Throws ScenarioError naming the field (or the arm) at fault:
   /// unmeshable shape, actuator count larger than the boundary, unreachable target, singular arm.
-  explicit Simulation(const Scenario& scenario, SetupMode mode = SetupMode::Run);
+  explicit Simulation(const Scenario& scenario, SetupMode mode = SetupMode::Run,
+                      const EngineChecks& checks = {});
   /// Around an engine made elsewhere (a recorded run brought back: core/recorded_run.h).
   explicit Simulation(std::unique_ptr<Engine> engine);
   ~Simulation();

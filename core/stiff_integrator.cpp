@@ -11,7 +11,6 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -131,7 +130,7 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   if (im.jacobian(t0, y0.data(), im.J) != 0) throw std::runtime_error("the initial state is not admissible");
   im.J.makeCompressed();
   im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
-  if (options.secondOrderSize > 0 && std::getenv("RHEOSHAPE_FULL_NEWTON") == nullptr) {
+  if (options.secondOrderSize > 0) {
     im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize, options.splitLargeK);
     im.LS = SUNLinSolNewEmpty(im.ctx);
     im.LS->content = &im;

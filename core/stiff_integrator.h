@@ -33,8 +33,8 @@ public:
     int maxOrder = 5;        // BDF order limit (1..5)
     /// > 0: y = [x (n) | v (n) | internal states] with x' = v and each internal state's rate depending
     /// on internal states only through itself; the Newton systems are then reduced to n unknowns
-    /// (core/reduced_newton_solver.h). 0, or the environment variable RHEOSHAPE_FULL_NEWTON set (for
-    /// comparisons): KLU on the whole system.
+    /// (core/reduced_newton_solver.h). 0: KLU on the whole system (EngineChecks::wholeNewton, for
+    /// comparisons).
     int secondOrderSize = 0;
     /// With the reduced solve: factor a large K as two halves on two threads (core/split_lu.h); false
     /// for comparisons.

@@ -348,15 +348,13 @@ private slots:
   }
 
   // The reduced Newton solve changes the round-off, not the trajectory: a Set 1 transient with it and
-  // with KLU on the whole system (RHEOSHAPE_FULL_NEWTON) ends in the same place.
+  // with KLU on the whole system (EngineChecks::wholeNewton) ends in the same place.
   void reducedAndFullNewtonGiveTheSameRun() {
     Scenario s = loadScenario(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set1-square-n12.json");
     s.integrator.tEnd = 0.5;
     Simulation reduced(s);
     QVERIFY(reduced.run() == RunStatus::Finished);
-    qputenv("RHEOSHAPE_FULL_NEWTON", "1");
-    Simulation full(s);
-    qunsetenv("RHEOSHAPE_FULL_NEWTON");
+    Simulation full(s, SetupMode::Run, EngineChecks{.wholeNewton = true});
     QVERIFY(full.run() == RunStatus::Finished);
     const auto a = reduced.snapshot().nodes, b = full.snapshot().nodes;
     double worst = 0.0;

@@ -349,15 +349,14 @@ private slots:
   }
 
   // The dough's reduced Newton solve changes the round-off, not the run: shape control off (the case with
-  // the most steps and error-test failures) with it and with KLU on the whole system (RHEOSHAPE_FULL_NEWTON).
+  // the most steps and error-test failures) with it and with KLU on the whole system
+  // (EngineChecks::wholeNewton).
   void reducedAndFullNewtonGiveTheSameRun() {
     const Scenario s = paperSet2(false);
     const double t = 3.0;  // through the grasp, the lift and into the carry
     PickAndPlaceEngine reduced(s, SetupMode::Run);
     reduced.advanceTo(t);
-    qputenv("RHEOSHAPE_FULL_NEWTON", "1");
-    PickAndPlaceEngine full(s, SetupMode::Run);
-    qunsetenv("RHEOSHAPE_FULL_NEWTON");
+    PickAndPlaceEngine full(s, SetupMode::Run, EngineChecks{.wholeNewton = true});
     full.advanceTo(t);
     QCOMPARE(toString(reduced.status()), toString(full.status()));
     const auto& a = reduced.recording().samples;

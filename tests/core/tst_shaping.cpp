@@ -237,9 +237,7 @@ private slots:
       scenario.integrator.relTol = relTol;
       scenario.integrator.absTolPosition = relTol * 1e-3;
     }
-    qputenv("RHEOSHAPE_EXACT_SAMPLES", "1");
-    Simulation exact(scenario, SetupMode::Batch);
-    qunsetenv("RHEOSHAPE_EXACT_SAMPLES");
+    Simulation exact(scenario, SetupMode::Batch, EngineChecks{.exactSamples = true});
     Simulation fitted(scenario, SetupMode::Batch);
     QCOMPARE(status(exact.run()), QString("ok"));
     QCOMPARE(status(fitted.run()), QString("ok"));
