@@ -7,8 +7,8 @@
 // and KLU factors the two bordered halves B1 = [A11 A1S; AS1 ASS], B2 = [A22 A2S; AS2 diag(ASS)] at
 // the same time, each on its own thread, with S ordered last (CAMD). The trailing S x S blocks of their
 // factors give the Schur complement S = ASS - AS1 A11^-1 A1S - AS2 A22^-1 A2S, factored densely (S is
-// a line of about 2 sqrt(N) unknowns across the mesh). A solve runs the halves' triangular solves in
-// parallel too.
+// one breadth-first level across the mesh: 162 of the 9 842 unknowns at 4 921 nodes). A solve runs the
+// halves' triangular solves in parallel too.
 //
 // Each half is factored from its own values in a fixed order, so the results do not depend on the
 // threads' timing. They differ from one KLU factorisation of K by rounding only.
