@@ -35,6 +35,7 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
@@ -113,7 +114,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   wire();
   onScenarioChanged();
   updateTitle();
-  resize(1600, 1000);
+  // 1600 x 1000, or 90 % of a smaller screen's free area (a 1366 x 768 laptop); restoreSettings() then
+  // puts back the size of the last session.
+  QSize size(1600, 1000);
+  if (const QScreen* where = screen()) size = size.boundedTo(where->availableGeometry().size() * 0.9);
+  resize(size);
 
   autosave_ = new Autosave([this] { return unsavedWork(); }, this);
   autosave_->setEnabled(true);

@@ -188,12 +188,13 @@ void paintHandles(QPainter& p, const SceneContent& content, const ViewTransform&
     p.drawRect(QRectF(view.toWidget(q) - QPointF(4, 4), QSizeF(8, 8)));
 }
 
-void paintTensionLegend(QPainter& p, const QRectF& viewport, double range) {
+// top: below the caption, which a narrow view would otherwise run into the legend's title.
+void paintTensionLegend(QPainter& p, const QRectF& viewport, double top, double range) {
   const QFontMetricsF fm(p.font());
   const double h = 140.0;
   const double w = 12.0;
   const double labelWidth = fm.horizontalAdvance(QStringLiteral("-0.000e+00 N"));
-  const QRectF bar(viewport.right() - labelWidth - w - 14.0, viewport.top() + 14.0 + fm.height(), w, h);
+  const QRectF bar(viewport.right() - labelWidth - w - 14.0, top + 6.0 + fm.height(), w, h);
   QLinearGradient gradient(bar.topLeft(), bar.bottomLeft());
   for (int k = 0; k <= 10; ++k)
     gradient.setColorAt(k / 10.0, tensionColor(range * (1.0 - 2.0 * k / 10.0), range));
@@ -420,7 +421,7 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
   }
   if (layers.legend) {
     paintSymbolLegend(painter, viewport, textTop, content.hasWorkCell);
-    if (!content.tension.empty()) paintTensionLegend(painter, viewport, range);
+    if (!content.tension.empty()) paintTensionLegend(painter, viewport, textTop, range);
   }
   if (layers.scaleBar) paintScaleBar(painter, view, viewport);
   if (!content.error.isEmpty()) {

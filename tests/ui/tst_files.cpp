@@ -21,6 +21,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProcess>
+#include <QScreen>
 #include <QSettings>
 #include <QSlider>
 #include <QTemporaryDir>
@@ -266,6 +267,21 @@ private slots:
         loadScenario(QFile::encodeName(sourceScenario(QStringLiteral("default.json"))).toStdString());
     QCOMPARE(scenarioToJson(w.document()->scenario()), scenarioToJson(expected));
     QCOMPARE(defaultScenarioFile(), sourceScenario(QStringLiteral("default.json")));
+  }
+
+  // A new window fits the screen's free area (the offscreen platform's screen is 800 x 600; the window
+  // was 1600 x 1000 whatever the screen).
+  void newWindowFitsTheScreen() {
+    QSettings().clear();
+    MainWindow w;
+    QVERIFY(w.screen());
+    const QSize available = w.screen()->availableGeometry().size();
+    QVERIFY2(w.width() <= available.width() && w.height() <= available.height(),
+             qPrintable(QString("%1 x %2 on %3 x %4")
+                            .arg(w.width())
+                            .arg(w.height())
+                            .arg(available.width())
+                            .arg(available.height())));
   }
 
   // The window carries the bundled logo (a Qt resource drawn by the SVG icon engine): without the
