@@ -70,6 +70,13 @@ double worstAgainstSparseLu(SplitLu& split, const Sparse& A) {
   return worst;
 }
 
+// Which of the n unknowns are the split's separator.
+std::vector<bool> separatorMask(const SplitLu& split, Eigen::Index n) {
+  std::vector<bool> mask(static_cast<size_t>(n), false);
+  for (int j : split.separator()) mask[static_cast<size_t>(j)] = true;
+  return mask;
+}
+
 // The value of A(row, col), which must be in the pattern.
 double& entry(Sparse& A, int row, int col) {
   for (Sparse::InnerIterator it(A, col); it; ++it)
@@ -104,8 +111,7 @@ private slots:
     Sparse A = gridMatrix(50, 1);
     const auto split = analyse(A);
     QVERIFY(split);
-    std::vector<bool> inSeparator(A.rows(), false);
-    for (int j : split->separator()) inSeparator[j] = true;
+    const std::vector<bool> inSeparator = separatorMask(*split, A.rows());
     for (int j : split->separator())
       for (Sparse::InnerIterator it(A, j); it; ++it)
         if (it.row() == j)
@@ -164,8 +170,7 @@ private slots:
     const Sparse K = gridMatrix(50, 1);
     const auto split = analyse(K);
     QVERIFY(split);
-    std::vector<bool> inSeparator(K.rows(), false);
-    for (int j : split->separator()) inSeparator[j] = true;
+    const std::vector<bool> inSeparator = separatorMask(*split, K.rows());
     int column = -1, separatorRow = -1;
     for (int j = 0; j < K.cols() && column < 0; ++j)
       for (Sparse::InnerIterator it(K, j); it && !inSeparator[j]; ++it)
