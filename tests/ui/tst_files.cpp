@@ -269,7 +269,7 @@ private slots:
     QCOMPARE(defaultScenarioFile(), sourceScenario(QStringLiteral("default.json")));
   }
 
-  // A new window fits the screen's free area (the offscreen platform's screen is 800 x 600; the window
+  // A new window fits the screen's free area (the offscreen platform's screen is 800 x 800; the window
   // was 1600 x 1000 whatever the screen).
   void newWindowFitsTheScreen() {
     QSettings().clear();
