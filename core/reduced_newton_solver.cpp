@@ -1,12 +1,12 @@
 #include "core/reduced_newton_solver.h"
 
+#include "core/lu_soundness.h"
 #include "core/split_lu.h"
 
 #include <klu.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 
 namespace rheo {
@@ -22,8 +22,8 @@ struct ReducedNewtonSolver::Klu {
   }
 };
 
-ReducedNewtonSolver::ReducedNewtonSolver(int n, bool allowSplit)
-    : n_(n), klu_(std::make_unique<Klu>()), allowSplit_(allowSplit) {}
+ReducedNewtonSolver::ReducedNewtonSolver(int n, bool splitLargeK)
+    : n_(n), klu_(std::make_unique<Klu>()), splitLargeK_(splitLargeK) {}
 ReducedNewtonSolver::~ReducedNewtonSolver() = default;
 
 bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
@@ -141,9 +141,9 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
   Klu& klu = *klu_;
   if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
   if (klu.symbolic) klu_free_symbolic(&klu.symbolic, &klu.common);
-  klu.symbolic = klu_analyze(n_, kp_.data(), ki_.data(), &klu.common);
-  if (!klu.symbolic) return false;
-  split_ = allowSplit_ ? SplitLu::analyse(n_, kp_, ki_) : nullptr;
+  split_ = splitLargeK_ ? SplitLu::analyse(n_, kp_, ki_) : nullptr;
+  // K whole is analysed when it is first factored whole: a split K may never be.
+  if (!split_ && !analyseWholeK()) return false;
   splitFactored_ = false;
   kx_.assign(ki_.size(), 0.0);
   dInv_.assign(m, 1.0);
@@ -216,16 +216,16 @@ bool ReducedNewtonSolver::factorK() {
     }
   }
   Klu& klu = *klu_;
-  // Soundness tests of a factorisation: KLU's condition estimate (SUNDIALS' own test in its KLU solver)
-  // and its reciprocal pivot growth.
-  static const double minCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
-  constexpr double minGrowth = 0.1;  // sound factors of K show 0.6 - 1; a bad pivot order 0.008
+  if (!klu.symbolic && !analyseWholeK()) return false;
+  // Soundness tests of a factorisation (core/lu_soundness.h): KLU's condition estimate and its reciprocal
+  // pivot growth.
   const auto conditioned = [&] {
-    return klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1 && klu.common.rcond >= minCondition;
+    return klu_rcond(klu.symbolic, klu.numeric, &klu.common) == 1 &&
+           klu.common.rcond >= minReciprocalCondition();
   };
   const auto lowGrowth = [&] {
     return klu_rgrowth(kp_.data(), ki_.data(), kx_.data(), klu.symbolic, klu.numeric, &klu.common) == 1 &&
-           klu.common.rgrowth >= minGrowth;
+           klu.common.rgrowth >= kMinReciprocalGrowth;
   };
   // Refactor with the old pivot order while its factors stay sound. Within a factor of 10 of the gamma
   // it was chosen or last checked at, the condition estimate is the test; farther (K ~ I at tiny gamma, so
@@ -256,6 +256,12 @@ bool ReducedNewtonSolver::factorK() {
     klu_free_numeric(&klu.numeric, &klu.common);
     partialPivoting_ = true;
   }
+}
+
+bool ReducedNewtonSolver::analyseWholeK() {
+  Klu& klu = *klu_;
+  klu.symbolic = klu_analyze(n_, kp_.data(), ki_.data(), &klu.common);
+  return klu.symbolic != nullptr;
 }
 
 void ReducedNewtonSolver::solve(double* r) const {

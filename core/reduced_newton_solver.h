@@ -26,9 +26,9 @@ class ReducedNewtonSolver {
 public:
   using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 
-  /// n: number of positions (= velocities); the rest of the state are internal states. allowSplit:
+  /// n: number of positions (= velocities); the rest of the state are internal states. splitLargeK:
   /// factor a large K as two halves on two threads (core/split_lu.h); false for comparisons.
-  explicit ReducedNewtonSolver(int n, bool allowSplit = true);
+  explicit ReducedNewtonSolver(int n, bool splitLargeK = true);
   ~ReducedNewtonSolver();
   ReducedNewtonSolver(const ReducedNewtonSolver&) = delete;
   ReducedNewtonSolver& operator=(const ReducedNewtonSolver&) = delete;
@@ -62,6 +62,7 @@ private:
 
   bool analyse(const Eigen::Map<const Sparse>& J);
   bool factorK();
+  bool analyseWholeK();  // KLU's symbolic analysis of K's pattern
 
   int n_;
   std::int64_t nonZeros_ = -1;            // J's, at analysis
@@ -77,7 +78,7 @@ private:
   std::vector<double> kx_;
   struct Klu;  // KLU's objects (klu.h stays out of this header)
   std::unique_ptr<Klu> klu_;
-  bool allowSplit_;
+  bool splitLargeK_;
   std::unique_ptr<SplitLu> split_;  // K in two halves (large meshes), while the split can serve K
   bool splitFactored_ = false;      // the current factors are split_'s
 

@@ -1,5 +1,7 @@
 #include "core/split_lu.h"
 
+#include "core/lu_soundness.h"
+
 #include <camd.h>
 #include <klu.h>
 #ifdef __linux__
@@ -28,9 +30,6 @@ namespace {
 constexpr int kMinUnknowns = 1500;
 // A separator larger than this share of the unknowns makes the dense part too costly.
 constexpr int kMaxSeparatorShare = 8;  // |S| <= n / 8
-// Soundness of a half's factors, as ReducedNewtonSolver tests K's own (condition estimate, growth).
-const double kMinCondition = std::pow(std::numeric_limits<double>::epsilon(), 2.0 / 3.0);
-constexpr double kMinGrowth = 0.1;
 
 // The cores this process may run on (its affinity mask; std::thread::hardware_concurrency counts the
 // machine's). A container's CPU quota is not seen.
@@ -42,8 +41,17 @@ int usableCores() {
   return static_cast<int>(std::thread::hardware_concurrency());
 }
 
-// KLU keeps each column of L and U as its row indices (ints) followed by its values, in doubles.
-int indexUnits(int length) { return static_cast<int>((sizeof(int) * static_cast<size_t>(length) + 7) / 8); }
+// Column k of L (without its unit diagonal) or of U (without its diagonal), as KLU keeps it in LUbx: its
+// row indices (ints), then its values, in units of doubles.
+struct FactorColumn {
+  const int* rows;
+  const double* values;
+  int length;
+};
+FactorColumn factorColumn(const double* lu, const int* start, const int* length, int k) {
+  const int units = static_cast<int>((sizeof(int) * static_cast<size_t>(length[k]) + 7) / 8);
+  return {reinterpret_cast<const int*>(lu + start[k]), lu + start[k] + units, length[k]};
+}
 
 }  // namespace
 
@@ -71,7 +79,12 @@ struct SplitLu::Half {
     if (symbolic) klu_free_symbolic(&symbolic, &common);
   }
   int size() const { return nd + ns; }
-  const double* lu() const { return static_cast<const double*>(numeric->LUbx[0]); }
+  FactorColumn lColumn(int k) const {
+    return factorColumn(static_cast<const double*>(numeric->LUbx[0]), numeric->Lip, numeric->Llen, k);
+  }
+  FactorColumn uColumn(int k) const {
+    return factorColumn(static_cast<const double*>(numeric->LUbx[0]), numeric->Uip, numeric->Ulen, k);
+  }
   double scale(int k) const { return numeric->Rs ? numeric->Rs[k] : 1.0; }
 };
 
@@ -277,9 +290,10 @@ SplitLu::Outcome SplitLu::factorHalf(int h, const double* values, bool checkGrow
   Half& half = *halves_[h];
   for (size_t k = 0; k < half.source.size(); ++k) half.bx[k] = values[half.source[k]];
   const auto conditioned = [&half] {
-    return klu_rcond(half.symbolic, half.numeric, &half.common) == 1 && half.common.rcond >= kMinCondition;
+    return klu_rcond(half.symbolic, half.numeric, &half.common) == 1 &&
+           half.common.rcond >= minReciprocalCondition();
   };
-  const auto lowGrowth = [&half] { return dGrowth(half) >= kMinGrowth; };
+  const auto lowGrowth = [&half] { return dGrowth(half) >= kMinReciprocalGrowth; };
   // ReducedNewtonSolver's policy for K whole (its factorK): the old pivot order while it stays sound;
   // afresh with KLU's diagonal preference, then with plain partial pivoting when that grows the pivots
   // (from then on for this half). A pivot of D's columns taken from an S row would mix the halves:
@@ -317,7 +331,6 @@ double SplitLu::dGrowth(const Half& half) {
   std::vector<double> rowScale(half.size(), 1.0);  // by B's row (KLU keeps them in pivotal order)
   if (f.Rs)
     for (int k = 0; k < half.size(); ++k) rowScale[f.Pnum[k]] = f.Rs[k];
-  const double* lu = half.lu();
   const double* udiag = static_cast<const double*>(f.Udiag);
   const int* q = half.symbolic->Q;
   double growth = 1.0;
@@ -325,8 +338,8 @@ double SplitLu::dGrowth(const Half& half) {
     double largestB = 0.0, largestU = std::abs(udiag[k]);
     for (int p = half.bp[q[k]]; p < half.bp[q[k] + 1]; ++p)
       largestB = std::max(largestB, std::abs(half.bx[p]) / rowScale[half.bi[p]]);
-    const double* ux = lu + f.Uip[k] + indexUnits(f.Ulen[k]);
-    for (int r = 0; r < f.Ulen[k]; ++r) largestU = std::max(largestU, std::abs(ux[r]));
+    const FactorColumn u = half.uColumn(k);
+    for (int r = 0; r < u.length; ++r) largestU = std::max(largestU, std::abs(u.values[r]));
     if (largestU > 0.0) growth = std::min(growth, largestB / largestU);
   }
   return growth;
@@ -337,16 +350,12 @@ void SplitLu::extractTrailing(Half& half) {
   const int nd = half.nd, ns = half.ns;
   half.lss.setIdentity(ns, ns);
   half.uss.setZero(ns, ns);
-  const double* lu = half.lu();
   const double* udiag = static_cast<const double*>(half.numeric->Udiag);
   for (int k = nd; k < nd + ns; ++k) {
-    const int* li = reinterpret_cast<const int*>(lu + half.numeric->Lip[k]);
-    const double* lx = lu + half.numeric->Lip[k] + indexUnits(half.numeric->Llen[k]);
-    for (int q = 0; q < half.numeric->Llen[k]; ++q) half.lss(li[q] - nd, k - nd) = lx[q];
-    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
-    const double* ux = lu + half.numeric->Uip[k] + indexUnits(half.numeric->Ulen[k]);
-    for (int q = 0; q < half.numeric->Ulen[k]; ++q)
-      if (ui[q] >= nd) half.uss(ui[q] - nd, k - nd) = ux[q];
+    const FactorColumn l = half.lColumn(k), u = half.uColumn(k);
+    for (int q = 0; q < l.length; ++q) half.lss(l.rows[q] - nd, k - nd) = l.values[q];
+    for (int q = 0; q < u.length; ++q)
+      if (u.rows[q] >= nd) half.uss(u.rows[q] - nd, k - nd) = u.values[q];
     half.uss(k - nd, k - nd) = udiag[k];
   }
   half.product.noalias() = half.lss.triangularView<Eigen::UnitLower>() * half.uss;
@@ -356,12 +365,7 @@ SplitLu::Outcome SplitLu::factor(const double* values, bool checkGrowth) {
   const std::function<void(int)> job = [&](int h) {
     halves_[h]->outcome = factorHalf(h, values, checkGrowth);
   };
-  if (worker_) {
-    worker_->runBoth(job);
-  } else {
-    job(0);
-    job(1);
-  }
+  runHalves(job);
   for (const auto& half : halves_)
     if (half->outcome == Outcome::Refused) return Outcome::Refused;
   for (const auto& half : halves_)
@@ -381,7 +385,7 @@ SplitLu::Outcome SplitLu::factor(const double* values, bool checkGrowth) {
   }
   for (int a = 0; a < ns; ++a) d.s(a, a) -= values[d.diagonalAt[a]];
   d.lu.compute(d.s);
-  return d.lu.rcond() >= kMinCondition ? Outcome::Sound : Outcome::Unsound;
+  return d.lu.rcond() >= minReciprocalCondition() ? Outcome::Sound : Outcome::Unsound;
 }
 
 void SplitLu::forwardHalf(int h, const double* b) {
@@ -393,14 +397,11 @@ void SplitLu::forwardHalf(int h, const double* b) {
   std::fill(half.y.begin() + nd, half.y.end(), 0.0);
   // L y = y over D's columns (unit lower, by columns). S's right side is 0 here, so its part becomes
   // -L_Sd z, and -A_Sd A_dd^-1 b_d = R_S P_S^T (-L_Sd z): solve() adds it to S's right side.
-  const double* lu = half.lu();
   for (int k = 0; k < nd; ++k) {
     const double yk = half.y[k];
     if (yk == 0.0) continue;
-    const int len = half.numeric->Llen[k];
-    const int* li = reinterpret_cast<const int*>(lu + half.numeric->Lip[k]);
-    const double* lx = lu + half.numeric->Lip[k] + indexUnits(len);
-    for (int q = 0; q < len; ++q) half.y[li[q]] -= lx[q] * yk;
+    const FactorColumn l = half.lColumn(k);
+    for (int q = 0; q < l.length; ++q) half.y[l.rows[q]] -= l.values[q] * yk;
   }
 }
 
@@ -408,38 +409,34 @@ void SplitLu::backHalf(int h, double* b) {
   Half& half = *halves_[h];
   const int nd = half.nd, n = half.size();
   const int* q = half.symbolic->Q;
-  const double* lu = half.lu();
   // x_d = U_dd^-1 (z - U_dS x_S): x_S in this half's column order, its U columns applied to D's rows only.
   for (int k = n - 1; k >= nd; --k) {
     const double xk = schur_->x[q[k] - nd];
-    const int len = half.numeric->Ulen[k];
-    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
-    const double* ux = lu + half.numeric->Uip[k] + indexUnits(len);
-    for (int r = 0; r < len; ++r)
-      if (ui[r] < nd) half.y[ui[r]] -= ux[r] * xk;
+    const FactorColumn u = half.uColumn(k);
+    for (int r = 0; r < u.length; ++r)
+      if (u.rows[r] < nd) half.y[u.rows[r]] -= u.values[r] * xk;
   }
   // U_dd y = y (upper, by columns, diagonal apart)
   const double* udiag = static_cast<const double*>(half.numeric->Udiag);
   for (int k = nd - 1; k >= 0; --k) {
     const double yk = half.y[k] /= udiag[k];
-    const int len = half.numeric->Ulen[k];
-    const int* ui = reinterpret_cast<const int*>(lu + half.numeric->Uip[k]);
-    const double* ux = lu + half.numeric->Uip[k] + indexUnits(len);
-    for (int r = 0; r < len; ++r) half.y[ui[r]] -= ux[r] * yk;
+    const FactorColumn u = half.uColumn(k);
+    for (int r = 0; r < u.length; ++r) half.y[u.rows[r]] -= u.values[r] * yk;
   }
   for (int k = 0; k < nd; ++k) b[half.unknowns[q[k]]] = half.y[k];
 }
 
+void SplitLu::runHalves(const std::function<void(int)>& job) {
+  if (worker_) {
+    worker_->runBoth(job);
+  } else {
+    job(0);
+    job(1);
+  }
+}
+
 void SplitLu::solve(double* b) {
-  const auto both = [this](const std::function<void(int)>& f) {
-    if (worker_) {
-      worker_->runBoth(f);
-    } else {
-      f(0);
-      f(1);
-    }
-  };
-  both([&](int h) { forwardHalf(h, b); });
+  runHalves([&](int h) { forwardHalf(h, b); });
   Dense& d = *schur_;
   const int ns = static_cast<int>(separator_.size());
   d.rhs.resize(ns);
@@ -450,7 +447,7 @@ void SplitLu::solve(double* b) {
     for (int k = 0; k < ns; ++k) d.rhs[p[nd + k] - nd] += half->scale(nd + k) * half->y[nd + k];
   }
   d.x = d.lu.solve(d.rhs);
-  both([&](int h) { backHalf(h, b); });
+  runHalves([&](int h) { backHalf(h, b); });
   for (int a = 0; a < ns; ++a) b[separator_[a]] = d.x[a];
 }
 

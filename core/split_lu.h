@@ -16,6 +16,7 @@
 // The triangular solves and the trailing blocks read KLU's factors through klu_numeric's public
 // fields (Lip, Llen, Uip, Ulen, LUbx, Udiag): each column's row indices, then its values.
 // tst_split_lu checks the solutions against Eigen's SparseLU.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,7 @@ private:
   Outcome factorHalf(int half, const double* values, bool checkGrowth);
   static void extractTrailing(Half& half);
   static double dGrowth(const Half& half);
+  void runHalves(const std::function<void(int)>& job);  // on both threads, or one after the other
   void forwardHalf(int half, const double* b);
   void backHalf(int half, double* b);
 
