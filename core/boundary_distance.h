@@ -49,9 +49,16 @@ public:
 
   /// Point k's squared distance at p (m^2), after a call of squaredDistances() for all of them.
   double squaredDistanceOf(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
-  /// The squared distance of each point (m^2) and the feature of the polygon closest to it: 3 s for the
-  /// interior of segment s, 3 s + 1 and 3 s + 2 for its start and end. While a point keeps its feature,
-  /// its squared distance is a quadratic function of its position. feature may be nullptr.
+  /// The part of segment s closest to a point: its feature is 4 s + the part. Left is the interior's side
+  /// of a counter-clockwise polygon; a point on the segment counts as left.
+  enum SegmentPart { kLeftOfInterior = 0, kStart = 1, kEnd = 2, kRightOfInterior = 3 };
+  static bool onInterior(int feature) {
+    const int part = feature % 4;
+    return part == kLeftOfInterior || part == kRightOfInterior;
+  }
+  /// The squared distance of each point (m^2) and the feature of the polygon closest to it. While a point
+  /// keeps its feature, its squared distance is a quadratic function of its position; on an interior
+  /// its distance is linear in it. feature may be nullptr.
   void squaredDistances(const std::vector<Vec2>& points, double* squared, int* feature) {
     if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
     for (size_t k = 0; k < points.size(); ++k) {
@@ -60,8 +67,13 @@ public:
       if (!feature) continue;
       const int slot = cache_[k] + 1;  // segment s is stored at s + 1
       const auto i = static_cast<size_t>(slot);
-      const double t = ((px - ax_[i]) * abx_[i] + (py - ay_[i]) * aby_[i]) * inverseLengthSquared_[i];
-      feature[k] = 3 * cache_[k] + (t <= 0.0 ? 1 : t >= 1.0 ? 2 : 0);
+      const double dx = px - ax_[i], dy = py - ay_[i];
+      const double t = (dx * abx_[i] + dy * aby_[i]) * inverseLengthSquared_[i];
+      const bool right = dx * aby_[i] - dy * abx_[i] > 0.0;
+      feature[k] = 4 * cache_[k] + (t <= 0.0   ? kStart
+                                    : t >= 1.0 ? kEnd
+                                    : right    ? kRightOfInterior
+                                               : kLeftOfInterior);
     }
   }
 

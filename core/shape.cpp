@@ -90,17 +90,19 @@ KronrodPair kronrod15(const F& f, double a, double b) {
 /// Integral of f over [a, b] to the absolute tolerance absTol, or as close as rounding allows:
 /// the piece with the largest error estimate is bisected until the total estimate is below the
 /// tolerance (or below 50 eps times the integral of |f|), at most maxPieces pieces.
+/// `whole` is kronrod15(f, a, b), when the caller has it already.
 template <class F>
-double integrate(const F& f, double a, double b, double absTol, std::size_t maxPieces = 400) {
+double integrate(const F& f, double a, double b, const KronrodPair& whole, double absTol,
+                 std::size_t maxPieces = 400) {
   struct Piece {
     double lo, hi, value, error, absolute;
   };
-  auto make = [&f](double lo, double hi) {
-    const KronrodPair e = kronrod15(f, lo, hi);
+  auto piece = [](double lo, double hi, const KronrodPair& e) {
     return Piece{lo, hi, e.kronrod, std::abs(e.kronrod - e.gauss), e.absolute};
   };
+  auto make = [&f, &piece](double lo, double hi) { return piece(lo, hi, kronrod15(f, lo, hi)); };
   auto byError = [](const Piece& l, const Piece& r) { return l.error < r.error; };
-  std::vector<Piece> pieces{make(a, b)};
+  std::vector<Piece> pieces{piece(a, b, whole)};
   for (std::size_t step = 0; step < 2 * maxPieces && pieces.size() < maxPieces; ++step) {
     double error = 0.0, absolute = 0.0;
     for (const Piece& p : pieces) {
@@ -125,6 +127,10 @@ double integrate(const F& f, double a, double b, double absTol, std::size_t maxP
   double value = 0.0;
   for (const Piece& p : pieces) value += p.value;
   return value;
+}
+template <class F>
+double integrate(const F& f, double a, double b, double absTol, std::size_t maxPieces = 400) {
+  return integrate(f, a, b, kronrod15(f, a, b), absTol, maxPieces);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -187,13 +193,17 @@ ArcTable buildArcTable(const ClosedCurve& curve) {
   const std::size_t panels = table.edges.size() - 1;
   auto f = [&curve](double s) { return speed(curve, s); };
   // A first pass gives the length scale the tolerance of the second is relative to.
+  std::vector<KronrodPair> rough(panels);
   double roughTotal = 0.0;
-  for (std::size_t j = 0; j < panels; ++j)
-    roughTotal += kronrod15(f, table.edges[j], table.edges[j + 1]).kronrod;
+  for (std::size_t j = 0; j < panels; ++j) {
+    rough[j] = kronrod15(f, table.edges[j], table.edges[j + 1]);
+    roughTotal += rough[j].kronrod;
+  }
   const double tol = 1e-15 * roughTotal / static_cast<double>(panels) + 1e-300;
   table.cumulative.assign(panels + 1, 0.0);
   for (std::size_t j = 0; j < panels; ++j)
-    table.cumulative[j + 1] = table.cumulative[j] + integrate(f, table.edges[j], table.edges[j + 1], tol);
+    table.cumulative[j + 1] =
+        table.cumulative[j] + integrate(f, table.edges[j], table.edges[j + 1], rough[j], tol);
   return table;
 }
 
@@ -242,6 +252,7 @@ public:
     return pose_.applyVector(Vec2(-kTwoPi * a_ * u.y(), kTwoPi * b_ * u.x()));
   }
   double area() const override { return std::numbers::pi * a_ * b_ * pose_.scale * pose_.scale; }
+  bool selfIntersects() const override { return false; }  // a, b > 0 (makeCurve)
 
 private:
   double a_, b_;  // m
@@ -285,6 +296,8 @@ public:
   }
   // At the axes |cos|^n and |sin|^n are only finitely smooth (cusps for n < 1, corners for n = 1).
   std::vector<double> breakpoints() const override { return {0.0, 0.25, 0.5, 0.75}; }
+  // One point at each polar angle, r(theta) > 0: a polar curve is simple.
+  bool selfIntersects() const override { return false; }
 
 private:
   double radius(const Vec2& u) const {
@@ -315,6 +328,7 @@ public:
     return std::numbers::pi * radius_ * radius_ * (1.0 + 0.5 * amplitude_ * amplitude_) * pose_.scale *
            pose_.scale;
   }
+  bool selfIntersects() const override { return false; }  // r > 0 in polar form (A < 1)
 
 private:
   double r(double sigma) const {

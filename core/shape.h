@@ -63,8 +63,9 @@ public:
   std::vector<double> arcLengthParameters(int n) const;
   /// The n points at arcLengthParameters(n).
   std::vector<Vec2> resampleArcLength(int n) const;
-  /// True when the curve crosses itself (checked on a dense polygon).
-  bool selfIntersects() const;
+  /// True when the curve crosses itself, checked on a dense polygon. The ellipse, superellipse and star
+  /// are simple by construction and answer without it.
+  virtual bool selfIntersects() const;
   /// The area centroid, m.
   Vec2 centroid() const;
 };

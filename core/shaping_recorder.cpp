@@ -16,10 +16,11 @@ namespace rheo {
 // meets them to 3.5e-15 of the largest force at most over the paper's runs (1.6e-13 N). The other fields need
 // no test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
-// the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces. A node whose
-// closest feature changes within the step (as seen at the fit's n + 3 exact points) gets its distance
-// evaluated at every sample instead; one that leaves its feature and comes back between two of those points
-// is missed.
+// the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces; so is the
+// distance itself to one side of a segment's interior (degree q), and the samples' fit sums those. A node
+// whose closest feature or side changes within the step (as seen at the fit's n + 3 exact points) gets its
+// distance evaluated at every sample instead; one that leaves its feature and comes back between two of
+// those points is missed.
 namespace {
 constexpr double kRelativeForceTolerance = 1e-12;
 }  // namespace
@@ -95,7 +96,7 @@ void ShapingRecorder::recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd
     rowValues_[static_cast<Eigen::Index>(r)] = y[components_[r]];
   const std::array<double, 4> pose = poseSumsOf([&y](int n) { return Vec2(y[2 * n], y[2 * n + 1]); });
   fieldsOf(rowValues_.data(), fields_.data(), nullptr);
-  record(0.0, fields_.data(), pose, frame ? rowValues_.data() : nullptr);
+  recordFields(0.0, fields_.data(), pose, frame ? rowValues_.data() : nullptr);
 }
 
 void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
@@ -139,25 +140,31 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
       fitUsed_ = fitStep(p, StepFit::kMaxDegree);
   }
   const bool fitted = fitAllowed_ && p.tn == fitTn_ && fitUsed_;
+  const int fittedSquared = static_cast<int>(fittedSquaredNodes_.size());
   for (const SampleTime& at : times) {
     // A frame draws tensions: the whole state. A fitted sample needs none of it.
     if (at.frame || !fitted)
       p.values(at.t, at.frame ? static_cast<int>(rows) : sampleRows_, rowValues_.data());
+    std::array<double, 4> pose{};
+    evaluateTaylor(posePolynomial_, 4, at.t - p.tn, pose.data());
+    const double* frame = at.frame ? rowValues_.data() : nullptr;
     if (fitted) {
-      fit_.evaluate(at.t, fields_.data());
+      sampleFit_.evaluate(at.t, sampleFields_.data());
+      double distances = sampleFields_[kInteriorDistances];
+      for (int k = 0; k < fittedSquared; ++k)
+        distances += std::sqrt(std::max(sampleFields_[kInteriorDistances + 1 + k], 0.0));
       for (int b : exactDistanceNodes_) {
         const int node = mesh_.boundary[static_cast<size_t>(b)];
         const Vec2 position(p.value(rowOf_[2 * node], at.t), p.value(rowOf_[2 * node + 1], at.t));
-        fields_[kSquaredDistances + b] =
-            boundaryDistance_->squaredDistanceOf(static_cast<size_t>(b), position);
+        distances += std::sqrt(boundaryDistance_->squaredDistanceOf(static_cast<size_t>(b), position));
       }
+      record(at.t, sampleFields_[kRmsSquared], sampleFields_[kArea], distances,
+             sampleFields_.data() + kInteriorDistances + 1 + fittedSquared, pose, frame);
     } else {
       heldAccelerationsAt(at.t - p.tn);
       fieldsOf(rowValues_.data(), fields_.data(), nullptr);
+      recordFields(at.t, fields_.data(), pose, frame);
     }
-    std::array<double, 4> pose{};
-    evaluateTaylor(posePolynomial_, 4, at.t - p.tn, pose.data());
-    record(at.t, fields_.data(), pose, at.frame ? rowValues_.data() : nullptr);
   }
 }
 
@@ -199,9 +206,35 @@ bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p, int deg
     for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
       if (!(std::abs(fields_[f] - checkFields_[f]) <= forceTolerance)) return false;
   }
+  // The samples' fit: a node that keeps a segment's interior and side contributes its distance, a
+  // polynomial like its position, to one sum; one that keeps a vertex keeps its squared distance.
   exactDistanceNodes_.clear();
-  for (size_t b = 0; b < featureKept_.size(); ++b)
-    if (!featureKept_[b]) exactDistanceNodes_.push_back(static_cast<int>(b));
+  fittedSquaredNodes_.clear();
+  interiorNodes_.clear();
+  for (size_t b = 0; b < featureKept_.size(); ++b) {
+    const int node = static_cast<int>(b);
+    if (!featureKept_[b])
+      exactDistanceNodes_.push_back(node);
+    else if (BoundaryDistance::onInterior(features_[b]))
+      interiorNodes_.push_back(node);
+    else
+      fittedSquaredNodes_.push_back(node);
+  }
+  const int forces = static_cast<int>(fields_.size()) - forcesBegin_;
+  const int sampleFields = kInteriorDistances + 1 + static_cast<int>(fittedSquaredNodes_.size()) + forces;
+  sampleFit_.reset(p.tn - p.h, p.tn, degree, sampleFields);
+  sampleFields_.resize(static_cast<size_t>(sampleFields));
+  for (int j = 0; j < fit_.points(); ++j) {
+    const double* all = fit_.values(j);
+    double* v = sampleFit_.values(j);
+    *v++ = all[kRmsSquared];
+    *v++ = all[kArea];
+    double interior = 0.0;
+    for (int b : interiorNodes_) interior += std::sqrt(all[kSquaredDistances + b]);
+    *v++ = interior;
+    for (int b : fittedSquaredNodes_) *v++ = all[kSquaredDistances + b];
+    std::copy(all + forcesBegin_, all + forcesBegin_ + forces, v);
+  }
   return true;
 }
 
@@ -226,20 +259,24 @@ void ShapingRecorder::fieldsOf(const double* v, double* fields, int* feature) {
   boundaryDistance_->squaredDistances(boundary_, fields + kSquaredDistances, feature);
 }
 
-void ShapingRecorder::record(double t, const double* fields, const std::array<double, 4>& pose,
-                             const double* frameValues) {
+void ShapingRecorder::recordFields(double t, const double* fields, const std::array<double, 4>& pose,
+                                   const double* frameValues) {
+  double distances = 0.0;
+  for (size_t b = 0; b < mesh_.boundary.size(); ++b) distances += std::sqrt(fields[kSquaredDistances + b]);
+  record(t, fields[kRmsSquared], fields[kArea], distances, fields + forcesBegin_, pose, frameValues);
+}
+
+void ShapingRecorder::record(double t, double rmsSquared, double area, double distances, const double* force,
+                             const std::array<double, 4>& pose, const double* frameValues) {
   Sample s;
   s.t = t;
-  s.rmsError = std::sqrt(std::max(fields[kRmsSquared], 0.0));
-  s.area = fields[kArea];
+  // A fit of the squared RMS may dip below 0 by rounding (recordStep clamps the squared distances it fits).
+  s.rmsError = std::sqrt(std::max(rmsSquared, 0.0));
+  s.area = area;
   s.areaError = std::abs(s.area - desiredArea_);
-  // A fit of the squared distances may dip below 0 by rounding, as the squared RMS may.
   const size_t nb = mesh_.boundary.size();
-  double distances = 0.0;
-  for (size_t b = 0; b < nb; ++b) distances += std::sqrt(std::max(fields[kSquaredDistances + b], 0.0));
   s.boundaryError = nb == 0 ? 0.0 : distances / static_cast<double>(nb);
   s.contactForce.resize(contacts_.size());
-  const double* force = fields + forcesBegin_;
   for (size_t c = 0; c < contacts_.size(); ++c) s.contactForce[c] = Vec2(force[2 * c], force[2 * c + 1]);
   // Pose: centroid, and the rotation of the best rigid fit of rest to current positions.
   s.pose = Eigen::Vector3d(pose[0], pose[1], std::atan2(pose[3], pose[2]));

@@ -10,8 +10,10 @@
 //
 // A long step (after Set 1's first seconds, up to 2 s and 200 samples each) takes its samples from a fit
 // instead (core/step_fit.h): the sample's quantities exactly at 2 q + 1 points of a step of order q,
-// and the polynomial of degree 2 q through them at every sample. Why that is exact but for rounding, and
-// where it is not used, is in shaping_recorder.cpp. EngineChecks::exactSamples turns it off (for
+// and the polynomial of degree 2 q through them at every sample. The distances of the boundary nodes that
+// keep to one side of a segment of the desired polygon are fitted as one sum, which saves a square root
+// for each at every sample. Why that is exact but for rounding, and where it is not used, is in
+// shaping_recorder.cpp. EngineChecks::exactSamples turns it off (for
 // comparisons).
 #include "core/recording.h"
 #include "core/simulation.h"
@@ -60,6 +62,9 @@ private:
   // the area (m^2), the squared distance of each boundary node to the desired polygon (m^2), then x and y
   // of each contact force (N, from forcesBegin_).
   enum Field { kRmsSquared, kArea, kSquaredDistances };
+  // The samples' fit (sampleFit_) has the squared RMS error and the area, then the sum of interiorNodes_'
+  // distances (m), the squared distances of fittedSquaredNodes_ and the forces.
+  static constexpr int kInteriorDistances = 2;
   /// The fields from the state's components in row order (the first sampleRows_) and heldAcceleration_;
   /// feature (or nullptr): each boundary node's closest feature of the desired polygon (BoundaryDistance).
   void fieldsOf(const double* values, double* fields, int* feature);
@@ -70,8 +75,12 @@ private:
   /// exact forces at a check point by more than kRelativeForceTolerance of the largest. A boundary node whose
   /// closest feature changes within the step keeps exact squared distances (exactDistanceNodes_).
   bool fitStep(const StiffIntegrator::LocalPolynomial& p, int degree);
-  /// Appends the sample; frameValues: all of the state's components in row order, for a frame.
-  void record(double t, const double* fields, const std::array<double, 4>& pose, const double* frameValues);
+  /// Appends the sample; distances: the sum over boundary nodes (m); force: x and y of each contact (N);
+  /// frameValues: all of the state's components in row order, for a frame.
+  void record(double t, double rmsSquared, double area, double distances, const double* force,
+              const std::array<double, 4>& pose, const double* frameValues);
+  void recordFields(double t, const double* fields, const std::array<double, 4>& pose,
+                    const double* frameValues);  // record() from exact fields
 
   const Mesh& mesh_;
   const std::vector<Contact>& contacts_;
@@ -97,8 +106,9 @@ private:
   Eigen::MatrixXd accelerationPolynomial_;
 
   // The fit of the current step (fitTn_: its end, s; NaN for none) and whether it is used.
-  bool fitAllowed_;  // fitLongSteps
-  StepFit fit_;
+  bool fitAllowed_;    // fitLongSteps
+  StepFit fit_;        // every field, for the checks
+  StepFit sampleFit_;  // what the samples need (kInteriorDistances)
   double fitTn_;
   bool fitUsed_ = false;
 
@@ -107,8 +117,10 @@ private:
   // Scratch.
   std::vector<double> fields_, checkFields_;
   std::vector<int> features_, nodeFeatures_;
-  std::vector<char> featureKept_;        // per boundary node, within the step being fitted
-  std::vector<int> exactDistanceNodes_;  // indices into mesh_.boundary
+  std::vector<char> featureKept_;  // per boundary node, within the step being fitted
+  // Indices into mesh_.boundary, by how a fitted step's samples get their distances.
+  std::vector<int> exactDistanceNodes_, interiorNodes_, fittedSquaredNodes_;
+  std::vector<double> sampleFields_;
   Eigen::VectorXd rowValues_;            // the polynomial's rows at the sample
   Eigen::VectorXd sampleAccelerations_;  // m/s^2, x y per contact
   std::vector<Vec2> heldAcceleration_;   // m/s^2, per contact, at the sample

@@ -104,7 +104,8 @@ private slots:
   }
 
   // A recorder's fit relies on it: while a point keeps its feature, its squared distance is that
-  // feature's (a segment's line or one vertex), and the feature changes where the closest point does.
+  // feature's (a segment's line or one vertex), on an interior its distance is that line's (one side of it),
+  // and the feature changes where the closest point or the side does.
   void featuresNameTheClosestSegmentInteriorOrVertex() {
     const std::vector<Vec2> square{Vec2(1, 0), Vec2(0, 1), Vec2(-1, 0),
                                    Vec2(0, -1)};  // segment 0: (1,0)-(0,1)
@@ -113,17 +114,28 @@ private slots:
     double squared = 0.0;
     int feature = -1;
     distance.squaredDistances(point, &squared, &feature);
-    QCOMPARE(feature, 0);  // interior of segment 0
+    QCOMPARE(feature, int(BoundaryDistance::kRightOfInterior));  // segment 0, outside the square
+    QVERIFY(BoundaryDistance::onInterior(feature));
     QVERIFY(std::abs(squared - std::pow((0.7 + 0.7 - 1.0) / std::sqrt(2.0), 2)) < 1e-15);
     for (const double x : {0.75, 0.8, 0.9}) {  // along the segment, off its middle: still the interior
       point[0] = Vec2(x + 0.2, 1.2 - x);
       distance.squaredDistances(point, &squared, &feature);
-      QCOMPARE(feature, 0);
+      QCOMPARE(feature, int(BoundaryDistance::kRightOfInterior));
       QVERIFY(std::abs(squared - std::pow(0.4 / std::sqrt(2.0), 2)) < 1e-15);
     }
+    for (const Vec2& inside : {Vec2(0.6, 0.1), Vec2(0.5, 0.2), Vec2(0.5, 0.5)}) {  // the last on segment 0
+      point[0] = inside;
+      distance.squaredDistances(point, &squared, &feature);
+      QCOMPARE(feature, int(BoundaryDistance::kLeftOfInterior));
+    }
+    point[0] = Vec2(-0.3, 1.0);  // within segment 1's span, right of it: 4 + 3
+    distance.squaredDistances(point, &squared, &feature);
+    QCOMPARE(feature, 4 + int(BoundaryDistance::kRightOfInterior));
     point[0] = Vec2(1.5, 0.1);  // beyond vertex (1, 0), outside both of its segments' spans
     distance.squaredDistances(point, &squared, &feature);
-    QVERIFY2(feature == 1 || feature == 3 * 3 + 2, qPrintable(QString::number(feature)));  // the vertex
+    QVERIFY2(feature == BoundaryDistance::kStart || feature == 4 * 3 + BoundaryDistance::kEnd,
+             qPrintable(QString::number(feature)));  // the vertex
+    QVERIFY(!BoundaryDistance::onInterior(feature));
     QVERIFY(std::abs(squared - (0.25 + 0.01)) < 1e-15);
   }
 

@@ -453,6 +453,22 @@ private slots:
     QFETCH(bool, crosses);
     QCOMPARE(rheo::makeCurve(shape)->selfIntersects(), crosses);
   }
+  // The ellipse, superellipse and star answer "simple" without a polygon: their dense polygons agree,
+  // also at the extremes of their parameters.
+  void curvesSimpleByConstructionAreSimple_data() {
+    QTest::addColumn<ShapeSpec>("shape");
+    QTest::newRow("ellipse 1:50, posed") << posed(rheo::paperEllipse(0.05, 0.001), Vec2(0.2, -0.1), 1.1, 3.0);
+    QTest::newRow("superellipse n=0.3") << superellipse(0.3);
+    QTest::newRow("superellipse n=40, posed") << posed(superellipse(40.0), Vec2(-1, 2), -0.4, 0.2);
+    QTest::newRow("star, 12 lobes, A=0.99") << star(12, 0.99);
+    QTest::newRow("star, 3 lobes, A=0.999, posed") << posed(star(3, 0.999), Vec2(0, 5), 2.0, 7.0);
+  }
+  void curvesSimpleByConstructionAreSimple() {
+    QFETCH(ShapeSpec, shape);
+    const auto curve = rheo::makeCurve(shape);
+    QVERIFY(!curve->selfIntersects());
+    QVERIFY(!rheo::polygonSelfIntersects(curve->sample(8192)));
+  }
 
   void polygonHelpers() {
     const std::vector<Vec2> bowTie = {Vec2(0, 0), Vec2(1, 1), Vec2(1, 0), Vec2(0, 1)};
