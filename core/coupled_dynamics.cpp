@@ -138,11 +138,14 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
   double* shdot = ydot + 4 * N_ + NE_;
 
   std::fill(force_.begin(), force_.end(), 0.0);
+  // elementTension()'s terms, once: each is a division, which the loop's stores into force_ (which might
+  // alias the material, for all the compiler knows) would otherwise repeat for every element.
+  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();
   for (int e = 0; e < NE_; ++e) {
     const auto [i, j] = m_.mesh.elements[e];
     const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
     if (!(k.length > 0.0) || !std::isfinite(k.rate)) return -1;  // collapsed or non-finite: unrecoverable
-    const double T = elementTension(m_.plant, k.rate, s[e]);
+    const double T = viscous * k.rate + elastic * s[e];
     sdot[e] = elementStretchRate(m_.plant, k.rate, s[e]);
     force_[2 * i] += T * k.e.x();
     force_[2 * i + 1] += T * k.e.y();

@@ -241,11 +241,19 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
   useFastVectorKernels(out);
   double factorial = 1.0;
   bool ok = true;
+  const size_t rows = p.components.size();
   for (int k = 0; k <= order && ok; ++k) {
     if (k > 0) factorial *= k;
     ok = CVodeGetDky(impl_->mem, tn, k, out) == CV_SUCCESS;
-    for (size_t j = 0; j < p.components.size(); ++j)
-      p.c(static_cast<Eigen::Index>(j), k) = dky[p.components[j]] / factorial;
+    double* column = p.c.data() + static_cast<Eigen::Index>(rows) * k;
+    // Dividing by 1! or 2! is multiplying by 1 or 0.5, exactly, and far cheaper; 3! and above are
+    // divided, so that every coefficient is the correctly rounded quotient.
+    if (k <= 2) {
+      const double inverse = k == 2 ? 0.5 : 1.0;
+      for (size_t j = 0; j < rows; ++j) column[j] = dky[p.components[j]] * inverse;
+    } else {
+      for (size_t j = 0; j < rows; ++j) column[j] = dky[p.components[j]] / factorial;
+    }
   }
   N_VDestroy(out);
   return ok;
