@@ -253,6 +253,17 @@ public:
   }
   double area() const override { return std::numbers::pi * a_ * b_ * pose_.scale * pose_.scale; }
   bool selfIntersects() const override { return false; }  // a, b > 0 (makeCurve)
+  Vec2 centroid() const override { return pose_.center; }
+  // A circle's speed is constant: no arc-length table (the paper's object is one).
+  double perimeter() const override {
+    return a_ == b_ ? kTwoPi * a_ * pose_.scale : ClosedCurve::perimeter();
+  }
+  std::vector<double> arcLengthParameters(int n) const override {
+    if (a_ != b_) return ClosedCurve::arcLengthParameters(n);
+    std::vector<double> sigma;
+    for (int k = 0; k < n; ++k) sigma.push_back(static_cast<double>(k) / n);
+    return sigma;
+  }
 
 private:
   double a_, b_;  // m
@@ -298,6 +309,7 @@ public:
   std::vector<double> breakpoints() const override { return {0.0, 0.25, 0.5, 0.75}; }
   // One point at each polar angle, r(theta) > 0: a polar curve is simple.
   bool selfIntersects() const override { return false; }
+  Vec2 centroid() const override { return pose_.center; }  // symmetric about the centre
 
 private:
   double radius(const Vec2& u) const {
@@ -328,7 +340,8 @@ public:
     return std::numbers::pi * radius_ * radius_ * (1.0 + 0.5 * amplitude_ * amplitude_) * pose_.scale *
            pose_.scale;
   }
-  bool selfIntersects() const override { return false; }  // r > 0 in polar form (A < 1)
+  bool selfIntersects() const override { return false; }   // r > 0 in polar form (A < 1)
+  Vec2 centroid() const override { return pose_.center; }  // lobes >= 2 (makeCurve): symmetric about it
 
 private:
   double r(double sigma) const {

@@ -55,19 +55,21 @@ public:
   virtual Vec2 tangent(double sigma) const = 0;
   /// Enclosed area, m^2 (positive for counter-clockwise curves). Exact where a formula exists.
   virtual double area() const;
-  /// Length of the whole curve, m.
-  double perimeter() const;
+  /// Length of the whole curve, m. The circle's is 2 pi r.
+  virtual double perimeter() const;
   /// n points at sigma = k/n.
   std::vector<Vec2> sample(int n) const;
-  /// The n parameters sigma_k whose points are equidistant in arc length, sigma_0 = 0.
-  std::vector<double> arcLengthParameters(int n) const;
+  /// The n parameters sigma_k whose points are equidistant in arc length, sigma_0 = 0. The circle's are
+  /// k / n.
+  virtual std::vector<double> arcLengthParameters(int n) const;
   /// The n points at arcLengthParameters(n).
   std::vector<Vec2> resampleArcLength(int n) const;
   /// True when the curve crosses itself, checked on a dense polygon. The ellipse, superellipse and star
   /// are simple by construction and answer without it.
   virtual bool selfIntersects() const;
-  /// The area centroid, m.
-  Vec2 centroid() const;
+  /// The area centroid, m. The ellipse, superellipse and star (at least two lobes) are symmetric about
+  /// their centre, which is their centroid.
+  virtual Vec2 centroid() const;
 };
 
 /// Builds the curve a spec describes. Throws std::invalid_argument naming the bad parameter.

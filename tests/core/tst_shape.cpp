@@ -255,10 +255,14 @@ private slots:
 
   void circleArcLengthParametersAreUniform() {
     const auto circle = rheo::makeCurve(rheo::paperCircle());
-    const std::vector<double> sigma = circle->arcLengthParameters(37);
-    QCOMPARE(sigma.size(), std::size_t(37));
-    QCOMPARE(sigma[0], 0.0);
-    for (int k = 0; k < 37; ++k) QVERIFY(std::abs(sigma[static_cast<std::size_t>(k)] - k / 37.0) < 1e-13);
+    // The circle's own answer (k / n) and the general one, from the arc-length table.
+    for (const std::vector<double>& sigma :
+         {circle->arcLengthParameters(37), circle->ClosedCurve::arcLengthParameters(37)}) {
+      QCOMPARE(sigma.size(), std::size_t(37));
+      QCOMPARE(sigma[0], 0.0);
+      for (int k = 0; k < 37; ++k) QVERIFY(std::abs(sigma[static_cast<std::size_t>(k)] - k / 37.0) < 1e-13);
+    }
+    QVERIFY(relativeError(circle->ClosedCurve::perimeter(), circle->perimeter()) < 1e-14);
     // Equal arcs on a circle are equal chords.
     const std::vector<Vec2> p = circle->resampleArcLength(37);
     const double chord = 2.0 * 0.04 * std::sin(kPi / 37.0);
@@ -416,6 +420,10 @@ private slots:
     QTest::newRow("ellipse moved") << posed(rheo::paperEllipse(), Vec2(0.3, -0.2), 0.5, 1.2)
                                    << Vec2(0.3, -0.2);
     QTest::newRow("star moved") << posed(star(5, 0.3), Vec2(-0.05, 0.02), 0.1, 1.0) << Vec2(-0.05, 0.02);
+    QTest::newRow("star, 2 lobes, moved")
+        << posed(star(2, 0.8), Vec2(0.01, 0.03), 0.7, 2.0) << Vec2(0.01, 0.03);
+    QTest::newRow("superellipse n=4 moved")
+        << posed(superellipse(4.0), Vec2(-0.2, 0.1), -1.2, 0.5) << Vec2(-0.2, 0.1);
     QTest::newRow("triangle: mean of the vertices")
         << polygon({Vec2(0, 0), Vec2(0.1, 0), Vec2(0.02, 0.05)}) << Vec2(0.04, 0.05 / 3.0);
     // An L of a 2x1 and a 1x1 rectangle (units of 0.01 m): centroid by composition.
@@ -426,9 +434,11 @@ private slots:
   void centroidMatchesClosedForm() {
     QFETCH(ShapeSpec, shape);
     QFETCH(Vec2, expected);
-    const Vec2 c = rheo::makeCurve(shape)->centroid();
-    QVERIFY2((c - expected).norm() < 1e-14,
-             qPrintable(QString("(%1, %2)").arg(c.x(), 0, 'g', 17).arg(c.y(), 0, 'g', 17)));
+    const auto curve = rheo::makeCurve(shape);
+    // The curve's own answer (the centre, for the symmetric ones) and the general one, by Green's theorem.
+    for (const Vec2& c : {curve->centroid(), curve->ClosedCurve::centroid()})
+      QVERIFY2((c - expected).norm() < 1e-14,
+               qPrintable(QString("(%1, %2)").arg(c.x(), 0, 'g', 17).arg(c.y(), 0, 'g', 17)));
   }
 
   // ---- self-intersection and polygon helpers
