@@ -51,10 +51,11 @@ public:
   double squaredDistanceOf(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
   /// The part of segment s closest to a point: its feature is 4 s + the part. Left is the interior's side
   /// of a counter-clockwise polygon; a point on the segment counts as left.
-  enum SegmentPart { kLeftOfInterior = 0, kStart = 1, kEnd = 2, kRightOfInterior = 3 };
+  enum SegmentPart { kInteriorLeft = 0, kStart = 1, kEnd = 2, kInteriorRight = 3 };
+  static constexpr int kNoFeature = -1;  // of any point, when the polygon is empty
   static bool onInterior(int feature) {
     const int part = feature % 4;
-    return part == kLeftOfInterior || part == kRightOfInterior;
+    return feature >= 0 && (part == kInteriorLeft || part == kInteriorRight);
   }
   /// The squared distance of each point (m^2) and the feature of the polygon closest to it. While a point
   /// keeps its feature, its squared distance is a quadratic function of its position; on an interior
@@ -65,6 +66,10 @@ public:
       const double px = points[k].x(), py = points[k].y();
       squared[k] = squaredDistance(px, py, cache_[k]);
       if (!feature) continue;
+      if (n_ == 0) {
+        feature[k] = kNoFeature;
+        continue;
+      }
       const int slot = cache_[k] + 1;  // segment s is stored at s + 1
       const auto i = static_cast<size_t>(slot);
       const double dx = px - ax_[i], dy = py - ay_[i];
@@ -72,8 +77,8 @@ public:
       const bool right = dx * aby_[i] - dy * abx_[i] > 0.0;
       feature[k] = 4 * cache_[k] + (t <= 0.0   ? kStart
                                     : t >= 1.0 ? kEnd
-                                    : right    ? kRightOfInterior
-                                               : kLeftOfInterior);
+                                    : right    ? kInteriorRight
+                                               : kInteriorLeft);
     }
   }
 

@@ -138,14 +138,14 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
   double* shdot = ydot + 4 * N_ + NE_;
 
   std::fill(force_.begin(), force_.end(), 0.0);
-  // elementTension()'s terms, once: each is a division, which the loop's stores into force_ (which might
-  // alias the material, for all the compiler knows) would otherwise repeat for every element.
+  // elementTension()'s coefficients once: the stores into force_ (which might alias the material, for all
+  // the compiler knows) would otherwise make the loop divide for them at every element.
   const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();
   for (int e = 0; e < NE_; ++e) {
     const auto [i, j] = m_.mesh.elements[e];
     const auto k = elementKinematics(at(x, i), at(x, j), at(v, i), at(v, j));
     if (!(k.length > 0.0) || !std::isfinite(k.rate)) return -1;  // collapsed or non-finite: unrecoverable
-    const double T = viscous * k.rate + elastic * s[e];
+    const double T = elementTension(viscous, elastic, k.rate, s[e]);
     sdot[e] = elementStretchRate(m_.plant, k.rate, s[e]);
     force_[2 * i] += T * k.e.x();
     force_[2 * i + 1] += T * k.e.y();
@@ -183,13 +183,13 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
 template <class State>
 Vec2 CoupledDynamics::heldInternalForceOf(const State& state, int c) const {
   const HeldNode& h = m_.held[c];
-  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();  // elementTension()'s terms
+  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();  // elementTension()'s
   Vec2 force = Vec2::Zero();
   for (int el : h.elements) {
     const auto [i, j] = m_.mesh.elements[el];
     const auto k =
         elementKinematics(state.position(i), state.position(j), state.velocity(i), state.velocity(j));
-    const double T = viscous * k.rate + elastic * state.stretch(el);
+    const double T = elementTension(viscous, elastic, k.rate, state.stretch(el));
     force += (i == h.node ? 1.0 : -1.0) * T * k.e;
   }
   return force;

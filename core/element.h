@@ -32,9 +32,13 @@ inline ElementKinematics elementKinematics(const Eigen::Vector2d& zi, const Eige
   return k;
 }
 
-/// Tension T, N.
+/// Tension T, N, from the material's viscous() and elastic() coefficients (N s/m, N/m), the stretch rate
+/// (m/s) and the internal stretch s (m). Loops over elements take the coefficients once: each is a division.
+inline double elementTension(double viscous, double elastic, double rate, double s) {
+  return viscous * rate + elastic * s;
+}
 inline double elementTension(const Material& m, double rate, double s) {
-  return m.viscous() * rate + m.elastic() * s;
+  return elementTension(m.viscous(), m.elastic(), rate, s);
 }
 
 /// ds/dt, m/s.

@@ -215,10 +215,10 @@ PlanResult planTargets(const std::vector<Vec2>& contacts, const ClosedCurve& des
     try {
       nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(free.size()));
       // L-BFGS stops on an absolute gradient threshold of its own: Pi in units of the curve's size
-      // squared (the radius of a disc of its area) makes that threshold mean the same for any curve.
-      // The area is exact for the analytic curves; their perimeter would cost an arc-length table.
-      const double size = std::sqrt(std::abs(desired.area()) / std::numbers::pi);
-      const double scale = std::isfinite(size) && size > 0.0 ? 1.0 / (size * size) : 1.0;
+      // squared (that of a disc of its area, A / pi) makes that threshold scale with the curve. The
+      // area is exact for the analytic curves; their perimeter would cost an arc-length table.
+      const double area = std::abs(desired.area());
+      const double scale = std::isfinite(area) && area > 0.0 ? std::numbers::pi / area : 1.0;
       Objective data{&terms, &brackets, &free, 1e-9 * spacing, scale};
       opt.set_min_objective(objective, &data);
       opt.set_lower_bounds(lower);

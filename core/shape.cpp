@@ -409,8 +409,10 @@ public:
   double area() const override {
     if (degree_ == 1) return polygonArea(local_) * scale_ * scale_;  // the control polygon, exact
     // Green's theorem per span: the integrand is a polynomial of degree 2p - 1 in the span
-    // parameter, which the 15-point Kronrod rule integrates exactly up to p = 11.
-    return ClosedCurve::area();
+    // parameter, which the 15-point Kronrod rule integrates exactly up to p = 11. Once: a setup asks
+    // for it several times.
+    std::call_once(areaOnce_, [this] { area_ = ClosedCurve::area(); });
+    return area_;
   }
   std::vector<double> breakpoints() const override {
     std::vector<double> knots(posed_.size());
@@ -466,6 +468,8 @@ private:
   std::vector<Vec2> posed_;  // m
   int degree_;
   double scale_;
+  mutable std::once_flag areaOnce_;
+  mutable double area_ = 0.0;  // m^2, for degree > 1
 };
 
 // ---------------------------------------------------------------------------------------------

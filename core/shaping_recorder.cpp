@@ -17,10 +17,10 @@ namespace rheo {
 // no test. Within a step the positions are polynomials of the step's order q <= 5 (CVODE's BDF), so the
 // squared RMS error, the area and the squared distance of a boundary node to one segment or vertex of
 // the desired polygon are polynomials of degree 2 q <= 10 in t, which the fit reproduces; so is the
-// distance itself to one side of a segment's interior (degree q), and the samples' fit sums those. A node
-// whose closest feature or side changes within the step (as seen at the fit's n + 3 exact points) gets its
-// distance evaluated at every sample instead; one that leaves its feature and comes back between two of
-// those points is missed.
+// distance itself to one side of a segment's interior (degree q), and the samples' fit sums those
+// (distanceFit says which nodes). A node whose closest feature changes within the step (as seen at the
+// fit's n + 3 exact points) gets its distance evaluated at every sample instead; one that leaves its
+// feature and comes back between two of those points is missed.
 namespace {
 constexpr double kRelativeForceTolerance = 1e-12;
 }  // namespace
@@ -42,8 +42,6 @@ ShapingRecorder::ShapingRecorder(const Mesh& mesh, const std::vector<Contact>& c
   forcesBegin_ = kSquaredDistances + static_cast<int>(mesh_.boundary.size());
   fields_.assign(static_cast<size_t>(forcesBegin_) + 2 * contacts_.size(), 0.0);
   checkFields_ = fields_;
-  features_.assign(mesh_.boundary.size(), 0);
-  nodeFeatures_ = features_;
   const int N = mesh_.nodeCount();
   const int size = dynamics_.size();
   std::vector<bool> perSample(static_cast<size_t>(size), false);
@@ -150,16 +148,17 @@ void ShapingRecorder::recordStep(const StiffIntegrator::LocalPolynomial& p,
     const double* frame = at.frame ? rowValues_.data() : nullptr;
     if (fitted) {
       sampleFit_.evaluate(at.t, sampleFields_.data());
-      double distances = sampleFields_[kInteriorDistances];
+      // Fitted values may dip below 0 by rounding: the sum of distances and the squared distances.
+      double distances = std::max(sampleFields_[kSampleInteriorDistances], 0.0);
       for (int k = 0; k < fittedSquared; ++k)
-        distances += std::sqrt(std::max(sampleFields_[kInteriorDistances + 1 + k], 0.0));
+        distances += std::sqrt(std::max(sampleFields_[kSampleSquaredDistances + k], 0.0));
       for (int b : exactDistanceNodes_) {
         const int node = mesh_.boundary[static_cast<size_t>(b)];
         const Vec2 position(p.value(rowOf_[2 * node], at.t), p.value(rowOf_[2 * node + 1], at.t));
         distances += std::sqrt(boundaryDistance_->squaredDistanceOf(static_cast<size_t>(b), position));
       }
-      record(at.t, sampleFields_[kRmsSquared], sampleFields_[kArea], distances,
-             sampleFields_.data() + kInteriorDistances + 1 + fittedSquared, pose, frame);
+      record(at.t, sampleFields_[kSampleRmsSquared], sampleFields_[kSampleArea], distances,
+             sampleFields_.data() + kSampleSquaredDistances + fittedSquared, pose, frame);
     } else {
       heldAccelerationsAt(at.t - p.tn);
       fieldsOf(rowValues_.data(), fields_.data(), nullptr);
@@ -182,56 +181,83 @@ void ShapingRecorder::exactFields(const StiffIntegrator::LocalPolynomial& p, dou
   fieldsOf(rowValues_.data(), fields, feature);
 }
 
+ShapingRecorder::DistanceFit ShapingRecorder::distanceFit(const std::vector<int>& features,
+                                                          const std::vector<double>& squared) {
+  const int first = features.front();
+  const auto sameSegmentInterior = [first](int f) {
+    return BoundaryDistance::onInterior(f) && BoundaryDistance::onInterior(first) && f / 4 == first / 4;
+  };
+  bool sameSide = true;
+  for (int f : features) {
+    if (f != first && !sameSegmentInterior(f)) return DistanceFit::Exact;
+    sameSide = sameSide && f == first;
+  }
+  // A vertex's squared distance, and a segment line's on both sides of it, are polynomials.
+  if (!BoundaryDistance::onInterior(first) || !sameSide) return DistanceFit::Squared;
+  // On one side the distance itself is, but a node may cross the segment and come back between two of
+  // the exact points unseen: only one that stays farther from it than it moves between two of them
+  // counts as on one side.
+  double nearest = std::sqrt(squared.front()), largestMove = 0.0;
+  for (size_t j = 1; j < squared.size(); ++j) {
+    nearest = std::min(nearest, std::sqrt(squared[j]));
+    largestMove = std::max(largestMove, std::abs(std::sqrt(squared[j]) - std::sqrt(squared[j - 1])));
+  }
+  return nearest > largestMove ? DistanceFit::Interior : DistanceFit::Squared;
+}
+
 bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p, int degree) {
   fit_.reset(p.tn - p.h, p.tn, degree, static_cast<int>(fields_.size()));
-  featureKept_.assign(mesh_.boundary.size(), 1);
-  const auto compareFeatures = [this] {
-    for (size_t b = 0; b < features_.size(); ++b)
-      if (nodeFeatures_[b] != features_[b]) featureKept_[b] = 0;
-  };
-  double largestForce = 0.0;  // N, any component at any node
+  const size_t nb = mesh_.boundary.size();
+  const int exactPoints = fit_.points() + StepFit::kChecks;
+  pointFeatures_.resize(static_cast<size_t>(exactPoints) * nb);  // point-major
+  double largestForce = 0.0;                                     // N, any component at any node
   for (int j = 0; j < fit_.points(); ++j) {
     double* values = fit_.values(j);
-    exactFields(p, fit_.node(j), values, j == 0 ? features_.data() : nodeFeatures_.data());
-    if (j > 0) compareFeatures();
+    exactFields(p, fit_.node(j), values, pointFeatures_.data() + static_cast<size_t>(j) * nb);
     for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
       largestForce = std::max(largestForce, std::abs(values[f]));
   }
   const double forceTolerance = kRelativeForceTolerance * largestForce;
   for (int k = 0; k < StepFit::kChecks; ++k) {
     const double t = fit_.checkPoint(k);
-    exactFields(p, t, fields_.data(), nodeFeatures_.data());
-    compareFeatures();
+    exactFields(p, t, fields_.data(), pointFeatures_.data() + static_cast<size_t>(fit_.points() + k) * nb);
     fit_.evaluate(t, checkFields_.data());
     for (size_t f = static_cast<size_t>(forcesBegin_); f < fields_.size(); ++f)
       if (!(std::abs(fields_[f] - checkFields_[f]) <= forceTolerance)) return false;
   }
-  // The samples' fit: a node that keeps a segment's interior and side contributes its distance, a
-  // polynomial like its position, to one sum; one that keeps a vertex keeps its squared distance.
+  // The samples' fit: the distances of the nodes on one side of a segment's interior are summed (a
+  // polynomial like the positions), the others' squared distances are fitted or evaluated exactly.
   exactDistanceNodes_.clear();
   fittedSquaredNodes_.clear();
   interiorNodes_.clear();
-  for (size_t b = 0; b < featureKept_.size(); ++b) {
+  nodeFeatures_.resize(static_cast<size_t>(exactPoints));
+  nodeSquared_.resize(static_cast<size_t>(fit_.points()));
+  for (size_t b = 0; b < nb; ++b) {
+    for (int j = 0; j < exactPoints; ++j)
+      nodeFeatures_[static_cast<size_t>(j)] = pointFeatures_[static_cast<size_t>(j) * nb + b];
+    // The fit's nodes run from t1 down to t0: neighbours in time.
+    for (int j = 0; j < fit_.points(); ++j)
+      nodeSquared_[static_cast<size_t>(j)] = fit_.values(j)[kSquaredDistances + static_cast<int>(b)];
     const int node = static_cast<int>(b);
-    if (!featureKept_[b])
-      exactDistanceNodes_.push_back(node);
-    else if (BoundaryDistance::onInterior(features_[b]))
-      interiorNodes_.push_back(node);
-    else
-      fittedSquaredNodes_.push_back(node);
+    switch (distanceFit(nodeFeatures_, nodeSquared_)) {
+      case DistanceFit::Exact: exactDistanceNodes_.push_back(node); break;
+      case DistanceFit::Squared: fittedSquaredNodes_.push_back(node); break;
+      case DistanceFit::Interior: interiorNodes_.push_back(node); break;
+    }
   }
   const int forces = static_cast<int>(fields_.size()) - forcesBegin_;
-  const int sampleFields = kInteriorDistances + 1 + static_cast<int>(fittedSquaredNodes_.size()) + forces;
+  const int sampleFields = kSampleSquaredDistances + static_cast<int>(fittedSquaredNodes_.size()) + forces;
   sampleFit_.reset(p.tn - p.h, p.tn, degree, sampleFields);
   sampleFields_.resize(static_cast<size_t>(sampleFields));
   for (int j = 0; j < fit_.points(); ++j) {
     const double* all = fit_.values(j);
     double* v = sampleFit_.values(j);
-    *v++ = all[kRmsSquared];
-    *v++ = all[kArea];
+    v[kSampleRmsSquared] = all[kRmsSquared];
+    v[kSampleArea] = all[kArea];
     double interior = 0.0;
     for (int b : interiorNodes_) interior += std::sqrt(all[kSquaredDistances + b]);
-    *v++ = interior;
+    v[kSampleInteriorDistances] = interior;
+    v += kSampleSquaredDistances;
     for (int b : fittedSquaredNodes_) *v++ = all[kSquaredDistances + b];
     std::copy(all + forcesBegin_, all + forcesBegin_ + forces, v);
   }
@@ -270,7 +296,7 @@ void ShapingRecorder::record(double t, double rmsSquared, double area, double di
                              const std::array<double, 4>& pose, const double* frameValues) {
   Sample s;
   s.t = t;
-  // A fit of the squared RMS may dip below 0 by rounding (recordStep clamps the squared distances it fits).
+  // A fitted squared RMS may dip below 0 by rounding (recordStep clamps the distances it fits).
   s.rmsError = std::sqrt(std::max(rmsSquared, 0.0));
   s.area = area;
   s.areaError = std::abs(s.area - desiredArea_);

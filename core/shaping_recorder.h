@@ -50,6 +50,14 @@ public:
 
   /// The state components of a step's polynomial, in row order (LocalPolynomial::components).
   const std::vector<int>& components() const { return components_; }
+  /// How the samples of a fitted step get a boundary node's distance to the desired polygon, from its
+  /// features (BoundaryDistance) at the step's exact points and its squared distances (m^2) at the fit's
+  /// nodes, in time order: its squared distance is Exact at each sample (its feature changes), or from
+  /// the fit (Squared: it keeps a vertex, or a segment's line but not one side of it, or comes closer to
+  /// the line than it moves between two nodes), or its distance is part of the fitted sum (Interior).
+  enum class DistanceFit { Exact, Squared, Interior };
+  static DistanceFit distanceFit(const std::vector<int>& features, const std::vector<double>& squared);
+
   /// The sample (and frame) at t = 0, before any step: the rest state y and its rate ydot.
   void recordRest(const Eigen::VectorXd& y, const Eigen::VectorXd& ydot, bool frame);
   /// The samples (and frames) at `times`, all within the step whose polynomial p is.
@@ -62,9 +70,9 @@ private:
   // the area (m^2), the squared distance of each boundary node to the desired polygon (m^2), then x and y
   // of each contact force (N, from forcesBegin_).
   enum Field { kRmsSquared, kArea, kSquaredDistances };
-  // The samples' fit (sampleFit_) has the squared RMS error and the area, then the sum of interiorNodes_'
-  // distances (m), the squared distances of fittedSquaredNodes_ and the forces.
-  static constexpr int kInteriorDistances = 2;
+  // What the samples' fit (sampleFit_) interpolates: the squared RMS error and the area, the sum of
+  // interiorNodes_' distances (m), then the squared distances of fittedSquaredNodes_ and the forces.
+  enum SampleField { kSampleRmsSquared, kSampleArea, kSampleInteriorDistances, kSampleSquaredDistances };
   /// The fields from the state's components in row order (the first sampleRows_) and heldAcceleration_;
   /// feature (or nullptr): each boundary node's closest feature of the desired polygon (BoundaryDistance).
   void fieldsOf(const double* values, double* fields, int* feature);
@@ -72,8 +80,8 @@ private:
   /// The fields at t within the step of p, evaluated exactly.
   void exactFields(const StiffIntegrator::LocalPolynomial& p, double t, double* fields, int* feature);
   /// Fits the fields over the step of p with a polynomial of the given degree; false where the fit misses the
-  /// exact forces at a check point by more than kRelativeForceTolerance of the largest. A boundary node whose
-  /// closest feature changes within the step keeps exact squared distances (exactDistanceNodes_).
+  /// exact forces at a check point by more than kRelativeForceTolerance of the largest. Then builds the
+  /// samples' fit, with each boundary node's distance as distanceFit() says.
   bool fitStep(const StiffIntegrator::LocalPolynomial& p, int degree);
   /// Appends the sample; distances: the sum over boundary nodes (m); force: x and y of each contact (N);
   /// frameValues: all of the state's components in row order, for a frame.
@@ -108,7 +116,7 @@ private:
   // The fit of the current step (fitTn_: its end, s; NaN for none) and whether it is used.
   bool fitAllowed_;    // fitLongSteps
   StepFit fit_;        // every field, for the checks
-  StepFit sampleFit_;  // what the samples need (kInteriorDistances)
+  StepFit sampleFit_;  // what the samples need (SampleField)
   double fitTn_;
   bool fitUsed_ = false;
 
@@ -116,8 +124,9 @@ private:
 
   // Scratch.
   std::vector<double> fields_, checkFields_;
-  std::vector<int> features_, nodeFeatures_;
-  std::vector<char> featureKept_;  // per boundary node, within the step being fitted
+  std::vector<int> pointFeatures_;   // per exact point of the step being fitted, per boundary node
+  std::vector<int> nodeFeatures_;    // one node's, per exact point
+  std::vector<double> nodeSquared_;  // one node's squared distances (m^2), per node of the fit
   // Indices into mesh_.boundary, by how a fitted step's samples get their distances.
   std::vector<int> exactDistanceNodes_, interiorNodes_, fittedSquaredNodes_;
   std::vector<double> sampleFields_;

@@ -246,8 +246,9 @@ bool StiffIntegrator::localPolynomial(LocalPolynomial& p) const {
     if (k > 0) factorial *= k;
     ok = CVodeGetDky(impl_->mem, tn, k, out) == CV_SUCCESS;
     double* column = p.c.data() + static_cast<Eigen::Index>(rows) * k;
-    // Dividing by 1! or 2! is multiplying by 1 or 0.5, exactly, and far cheaper; 3! and above are
-    // divided, so that every coefficient is the correctly rounded quotient.
+    // Dividing by 1! or 2! is multiplying by 1 or 0.5, exactly, and a division per value was most of
+    // this copy's time; 3! and above are divided, so that every coefficient is the correctly rounded
+    // quotient.
     if (k <= 2) {
       const double inverse = k == 2 ? 0.5 : 1.0;
       for (size_t j = 0; j < rows; ++j) column[j] = dky[p.components[j]] * inverse;

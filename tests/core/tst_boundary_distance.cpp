@@ -114,23 +114,23 @@ private slots:
     double squared = 0.0;
     int feature = -1;
     distance.squaredDistances(point, &squared, &feature);
-    QCOMPARE(feature, int(BoundaryDistance::kRightOfInterior));  // segment 0, outside the square
+    QCOMPARE(feature, int(BoundaryDistance::kInteriorRight));  // segment 0, outside the square
     QVERIFY(BoundaryDistance::onInterior(feature));
     QVERIFY(std::abs(squared - std::pow((0.7 + 0.7 - 1.0) / std::sqrt(2.0), 2)) < 1e-15);
     for (const double x : {0.75, 0.8, 0.9}) {  // along the segment, off its middle: still the interior
       point[0] = Vec2(x + 0.2, 1.2 - x);
       distance.squaredDistances(point, &squared, &feature);
-      QCOMPARE(feature, int(BoundaryDistance::kRightOfInterior));
+      QCOMPARE(feature, int(BoundaryDistance::kInteriorRight));
       QVERIFY(std::abs(squared - std::pow(0.4 / std::sqrt(2.0), 2)) < 1e-15);
     }
     for (const Vec2& inside : {Vec2(0.6, 0.1), Vec2(0.5, 0.2), Vec2(0.5, 0.5)}) {  // the last on segment 0
       point[0] = inside;
       distance.squaredDistances(point, &squared, &feature);
-      QCOMPARE(feature, int(BoundaryDistance::kLeftOfInterior));
+      QCOMPARE(feature, int(BoundaryDistance::kInteriorLeft));
     }
     point[0] = Vec2(-0.3, 1.0);  // within segment 1's span, right of it: 4 + 3
     distance.squaredDistances(point, &squared, &feature);
-    QCOMPARE(feature, 4 + int(BoundaryDistance::kRightOfInterior));
+    QCOMPARE(feature, 4 + int(BoundaryDistance::kInteriorRight));
     point[0] = Vec2(1.5, 0.1);  // beyond vertex (1, 0), outside both of its segments' spans
     distance.squaredDistances(point, &squared, &feature);
     QVERIFY2(feature == BoundaryDistance::kStart || feature == 4 * 3 + BoundaryDistance::kEnd,

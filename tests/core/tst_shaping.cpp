@@ -1,6 +1,8 @@
 // The paper's Simulation Set 1 claims, run on the bundled scenario files (the same files
 // the CLI, the GUI's Examples menu and the benchmarks use), and the analytic closed-loop check.
+#include "core/boundary_distance.h"
 #include "core/scenario.h"
+#include "core/shaping_recorder.h"
 #include "core/simulation.h"
 #include "paper_runs.h"
 
@@ -220,6 +222,44 @@ private slots:
   // At rel_tol 1e-3 most long steps are of order 1, and 33 of their 116 degree-2 fits miss the forces; the
   // second fit of those, of degree 10, must be used (without it 4 210 of the 6 001 samples came from fits,
   // with it 5 893).
+  // Which boundary nodes' distances a fitted step sums (a polynomial only on one side of one segment),
+  // which fit their squared distance, which are evaluated at every sample.
+  void distanceFitFollowsTheFeatures_data() {
+    using BD = BoundaryDistance;
+    QTest::addColumn<std::vector<int>>("features");
+    QTest::addColumn<std::vector<double>>("distances");  // m, at the fit's nodes in time order
+    QTest::addColumn<int>("expected");
+    const int left = 4 * 7 + BD::kInteriorLeft, right = 4 * 7 + BD::kInteriorRight;
+    const std::vector<double> far = {1.0e-3, 1.01e-3, 1.02e-3, 1.04e-3, 1.05e-3};
+    const auto fit = [](ShapingRecorder::DistanceFit f) { return static_cast<int>(f); };
+    QTest::newRow("one side of one segment")
+        << std::vector<int>(7, left) << far << fit(ShapingRecorder::DistanceFit::Interior);
+    QTest::newRow("the other side") << std::vector<int>(7, right) << far
+                                    << fit(ShapingRecorder::DistanceFit::Interior);
+    std::vector<int> crossing(7, left);
+    crossing[6] = right;  // a check point on the other side
+    QTest::newRow("crosses the segment") << crossing << far << fit(ShapingRecorder::DistanceFit::Squared);
+    QTest::newRow("near the segment for its moves")
+        << std::vector<int>(7, left) << std::vector<double>{3e-6, 2e-6, 1e-6, 2.5e-6, 4e-6}
+        << fit(ShapingRecorder::DistanceFit::Squared);
+    QTest::newRow("keeps a vertex") << std::vector<int>(7, 4 * 7 + BD::kStart) << far
+                                    << fit(ShapingRecorder::DistanceFit::Squared);
+    std::vector<int> next(7, left);
+    next[3] = 4 * 8 + BD::kInteriorLeft;
+    QTest::newRow("moves on to the next segment") << next << far << fit(ShapingRecorder::DistanceFit::Exact);
+    std::vector<int> toVertex(7, left);
+    toVertex[2] = 4 * 7 + BD::kEnd;
+    QTest::newRow("moves on to a vertex") << toVertex << far << fit(ShapingRecorder::DistanceFit::Exact);
+  }
+  void distanceFitFollowsTheFeatures() {
+    QFETCH(std::vector<int>, features);
+    QFETCH(std::vector<double>, distances);
+    QFETCH(int, expected);
+    std::vector<double> squared;
+    for (double d : distances) squared.push_back(d * d);
+    QCOMPARE(static_cast<int>(ShapingRecorder::distanceFit(features, squared)), expected);
+  }
+
   void fittedSamplesAreTheExactOnes_data() {
     QTest::addColumn<QString>("file");
     QTest::addColumn<double>("relTol");  // 0: the file's
@@ -266,7 +306,7 @@ private slots:
     qInfo("%s: %zu of %zu samples differ from the exact ones; worst differences %s", qPrintable(file),
           differing, a.size(), qPrintable(worst));
     // Rounding, with a margin: the fit's own test admits forces 1e-12 of the largest off at its checks.
-    QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 1e-15 && force <= 1e-13 * largestForce,
+    QVERIFY2(rms <= 1e-15 && area <= 1e-16 && boundary <= 2e-17 && force <= 1e-13 * largestForce,
              qPrintable(worst));
     QVERIFY2(static_cast<double>(differing) > fittedShare * static_cast<double>(a.size()),
              "most samples of these runs lie in long steps: the fit must be used");
