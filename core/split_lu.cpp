@@ -1,12 +1,10 @@
 #include "core/split_lu.h"
 
 #include "core/lu_soundness.h"
+#include "core/usable_cores.h"
 
 #include <camd.h>
 #include <klu.h>
-#ifdef __linux__
-#include <sched.h>
-#endif
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -30,16 +28,6 @@ namespace {
 constexpr int kMinUnknowns = 1500;
 // A separator larger than this share of the unknowns makes the dense part too costly.
 constexpr int kMaxSeparatorShare = 8;  // |S| <= n / 8
-
-// The cores this process may run on (its affinity mask; std::thread::hardware_concurrency counts the
-// machine's). A container's CPU quota is not seen.
-int usableCores() {
-#ifdef __linux__
-  cpu_set_t set;
-  if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
-#endif
-  return static_cast<int>(std::thread::hardware_concurrency());
-}
 
 // Column k of L (without its unit diagonal) or of U (without its diagonal), as KLU keeps it in LUbx: its
 // row indices (ints), then its values, in units of doubles.
