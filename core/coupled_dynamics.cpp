@@ -2,6 +2,7 @@
 
 #include "core/controller.h"
 #include "core/element.h"
+#include "core/smallest_eigenvalue.h"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -29,14 +30,6 @@ constexpr double kRateSmoothing = 1e-5;     // m/s
 constexpr double kStretchSmoothing = 1e-9;  // m
 double smoothAbs(double x, double eps) { return std::sqrt(x * x + eps * eps); }
 double smoothSign(double x, double eps) { return x / std::sqrt(x * x + eps * eps); }
-
-// The smaller eigenvalue of a symmetric 2x2 matrix (its lower triangle), in closed form: the robust
-// bound needs it for every held node in every right-hand side, and Eigen's iterative solver for it
-// (tridiagonalisation, QR sweeps) cost more to run and to compile.
-double smallestEigenvalue(const Mat2& symmetric) {
-  const double mean = 0.5 * (symmetric(0, 0) + symmetric(1, 1));
-  return mean - std::hypot(0.5 * (symmetric(0, 0) - symmetric(1, 1)), symmetric(1, 0));
-}
 
 // The mass part of rho's bounds (see rhoBound), shared by the right-hand side and the Jacobian:
 //   denom  = lambda_min(Lambda) + (1 - eps_m) m_hat, kg;  delta2 = eps_m m_hat / denom.

@@ -260,8 +260,8 @@ public:
   }
   std::vector<double> arcLengthParameters(int n) const override {
     if (a_ != b_) return ClosedCurve::arcLengthParameters(n);
-    std::vector<double> sigma;
-    for (int k = 0; k < n; ++k) sigma.push_back(static_cast<double>(k) / n);
+    std::vector<double> sigma(static_cast<std::size_t>(std::max(n, 0)));
+    for (int k = 0; k < n; ++k) sigma[static_cast<std::size_t>(k)] = static_cast<double>(k) / n;
     return sigma;
   }
 

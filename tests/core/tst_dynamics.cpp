@@ -8,8 +8,10 @@
 #include "core/scenario.h"
 #include "core/shape.h"
 #include "core/simulation.h"
+#include "core/smallest_eigenvalue.h"
 #include "core/stiff_integrator.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <QtTest>
 #include <cmath>
@@ -67,6 +69,26 @@ Eigen::VectorXd perturbedState(const CoupledDynamics& dyn, unsigned seed) {
 class TestDynamics : public QObject {
   Q_OBJECT
 private slots:
+  // The robust bound's closed form against Eigen's solver, and where the answer is known.
+  void smallestEigenvalueOfASymmetric2x2() {
+    QCOMPARE(smallestEigenvalue((Eigen::Matrix2d() << 3.0, 0.0, 0.0, -2.0).finished()), -2.0);
+    QCOMPARE(smallestEigenvalue((Eigen::Matrix2d() << 5.0, 4.0, 4.0, 5.0).finished()), 1.0);  // 5 -+ 4
+    QCOMPARE(smallestEigenvalue(Eigen::Matrix2d::Identity()), 1.0);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int k = 0; k < 1000; ++k) {
+      const double scale = std::pow(10.0, 6.0 * u(rng));  // kg-sized and far from it
+      Eigen::Matrix2d m;
+      m << u(rng), u(rng), 0.0, u(rng);
+      m = scale * (m + m.transpose()).eval();
+      const double expected = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues()(0);
+      const double largest = m.cwiseAbs().maxCoeff();
+      QVERIFY2(std::abs(smallestEigenvalue(m) - expected) <= 1e-14 * largest,
+               qPrintable(QString::number(smallestEigenvalue(m) - expected)));
+    }
+    // Only the lower triangle counts.
+    QCOMPARE(smallestEigenvalue((Eigen::Matrix2d() << 5.0, 99.0, 4.0, 5.0).finished()), 1.0);
+  }
   void paperDefaultMesh() {
     const auto circle = makeCurve(paperCircle());
     const Mesh mesh = generateMesh(*circle, MeshSpec{});
