@@ -218,7 +218,8 @@ PlanResult planTargets(const std::vector<Vec2>& contacts, const ClosedCurve& des
       // squared (that of a disc of its area, A / pi) makes that threshold scale with the curve. The
       // area is exact for the analytic curves; their perimeter would cost an arc-length table.
       const double area = std::abs(desired.area());
-      const double scale = std::isfinite(area) && area > 0.0 ? std::numbers::pi / area : 1.0;
+      const double scale =
+          area > 0.0 && std::isfinite(std::numbers::pi / area) ? std::numbers::pi / area : 1.0;
       Objective data{&terms, &brackets, &free, 1e-9 * spacing, scale};
       opt.set_min_objective(objective, &data);
       opt.set_lower_bounds(lower);

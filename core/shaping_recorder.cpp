@@ -183,6 +183,7 @@ void ShapingRecorder::exactFields(const StiffIntegrator::LocalPolynomial& p, dou
 
 ShapingRecorder::DistanceFit ShapingRecorder::distanceFit(const std::vector<int>& features,
                                                           const std::vector<double>& squared) {
+  if (features.empty() || squared.empty()) return DistanceFit::Exact;
   const int first = features.front();
   const auto sameSegmentInterior = [first](int f) {
     return BoundaryDistance::onInterior(f) && BoundaryDistance::onInterior(first) && f / 4 == first / 4;
@@ -194,15 +195,18 @@ ShapingRecorder::DistanceFit ShapingRecorder::distanceFit(const std::vector<int>
   }
   // A vertex's squared distance, and a segment line's on both sides of it, are polynomials.
   if (!BoundaryDistance::onInterior(first) || !sameSide) return DistanceFit::Squared;
-  // On one side the distance itself is, but a node may cross the segment and come back between two of
-  // the exact points unseen: only one that stays farther from it than it moves between two of them
-  // counts as on one side.
-  double nearest = std::sqrt(squared.front()), largestMove = 0.0;
+  // On one side the distance itself is one, but a node may cross the segment and come back between two
+  // of the exact points unseen. Only a node that stays farther from the segment than twice the largest
+  // change of its distance between two neighbouring nodes of the fit counts as on one side: a heuristic
+  // (the distance, a polynomial of degree q, could still dip further between two nodes), with a margin.
+  // Squared would be right in any case, at the price of a square root per sample.
+  double nearest = std::sqrt(squared.front()), largestDistanceChange = 0.0;
   for (size_t j = 1; j < squared.size(); ++j) {
     nearest = std::min(nearest, std::sqrt(squared[j]));
-    largestMove = std::max(largestMove, std::abs(std::sqrt(squared[j]) - std::sqrt(squared[j - 1])));
+    largestDistanceChange =
+        std::max(largestDistanceChange, std::abs(std::sqrt(squared[j]) - std::sqrt(squared[j - 1])));
   }
-  return nearest > largestMove ? DistanceFit::Interior : DistanceFit::Squared;
+  return nearest > 2.0 * largestDistanceChange ? DistanceFit::Interior : DistanceFit::Squared;
 }
 
 bool ShapingRecorder::fitStep(const StiffIntegrator::LocalPolynomial& p, int degree) {

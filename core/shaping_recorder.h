@@ -52,9 +52,10 @@ public:
   const std::vector<int>& components() const { return components_; }
   /// How the samples of a fitted step get a boundary node's distance to the desired polygon, from its
   /// features (BoundaryDistance) at the step's exact points and its squared distances (m^2) at the fit's
-  /// nodes, in time order: its squared distance is Exact at each sample (its feature changes), or from
-  /// the fit (Squared: it keeps a vertex, or a segment's line but not one side of it, or comes closer to
-  /// the line than it moves between two nodes), or its distance is part of the fitted sum (Interior).
+  /// nodes, in time order: its squared distance is Exact at each sample (its feature changes, or there are
+  /// no points), or from the fit (Squared: it keeps a vertex, or a segment's line but not one side of it,
+  /// or comes closer to the line than twice the largest change of its distance between two neighbouring
+  /// nodes), or its distance is part of the fitted sum (Interior).
   enum class DistanceFit { Exact, Squared, Interior };
   static DistanceFit distanceFit(const std::vector<int>& features, const std::vector<double>& squared);
 

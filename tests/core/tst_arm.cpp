@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/arm.h"
+#include "core/smallest_eigenvalue.h"
 
 using rheo::ArmParameters;
 using rheo::TwoLinkArm;
@@ -157,20 +158,18 @@ private slots:
   void massMatrixIsSymmetricPositiveDefiniteOverElbowAngles() {
     for (int armIndex = 0; armIndex < 2; ++armIndex) {
       const TwoLinkArm arm(armByIndex(armIndex), kBase);
-      double smallestEigenvalue = std::numeric_limits<double>::infinity();
+      double smallest = std::numeric_limits<double>::infinity();
       for (int i = 0; i <= 72; ++i) {
         const double q2 = -kPi + i * (2.0 * kPi / 72);
         const Mat2 M = arm.massMatrix(Vec2(0.4, q2));
         QCOMPARE(M(0, 1), M(1, 0));
         QVERIFY2(M(0, 0) > 0.0 && M.determinant() > 0.0, describe(M).constData());  // Sylvester's criterion
-        // For the report: the smaller eigenvalue of the symmetric 2x2 matrix, in closed form.
-        const double mean = 0.5 * (M(0, 0) + M(1, 1));
-        smallestEigenvalue =
-            std::min(smallestEigenvalue, mean - std::hypot(0.5 * (M(0, 0) - M(1, 1)), M(0, 1)));
+        // For the report.
+        smallest = std::min(smallest, rheo::smallestEigenvalue(M));
         // The mass matrix depends on the elbow angle only.
         QVERIFY((arm.massMatrix(Vec2(-1.3, q2)) - M).cwiseAbs().maxCoeff() == 0.0);
       }
-      qInfo("arm %d: smallest eigenvalue of M over q2 = %.6g kg m^2", armIndex, smallestEigenvalue);
+      qInfo("arm %d: smallest eigenvalue of M over q2 = %.6g kg m^2", armIndex, smallest);
     }
   }
 

@@ -239,6 +239,8 @@ private slots:
     QTest::addColumn<double>("expected");  // m
     const double e = std::sqrt(1.0 - 0.032 * 0.032 / (0.05 * 0.05));
     QTest::newRow("circle 2 pi r") << rheo::paperCircle() << 2.0 * kPi * 0.04;
+    QTest::newRow("circle scaled") << posed(rheo::paperCircle(), Vec2(0.1, 0), 0.7, 2.5)
+                                   << 2.0 * kPi * 0.04 * 2.5;
     QTest::newRow("square 4 a sqrt 2") << rheo::paperSquare() << 4.0 * 0.05 * std::sqrt(2.0);
     QTest::newRow("ellipse 4 a E(e)") << rheo::paperEllipse() << 4.0 * 0.05 * std::comp_ellint_2(e);
     QTest::newRow("ellipse scaled") << posed(rheo::paperEllipse(), Vec2(5, 5), 1.0, 0.5)
@@ -248,13 +250,15 @@ private slots:
   void perimeterMatchesClosedForm() {
     QFETCH(ShapeSpec, shape);
     QFETCH(double, expected);
-    const double perimeter = rheo::makeCurve(shape)->perimeter();
-    QVERIFY2(relativeError(perimeter, expected) < 1e-13,
-             qPrintable(QString::number(perimeter, 'g', 17) + " vs " + QString::number(expected, 'g', 17)));
+    const auto curve = rheo::makeCurve(shape);
+    // The curve's own answer (the circle's 2 pi r) and the general one, from the arc-length table.
+    for (const double perimeter : {curve->perimeter(), curve->ClosedCurve::perimeter()})
+      QVERIFY2(relativeError(perimeter, expected) < 1e-13,
+               qPrintable(QString::number(perimeter, 'g', 17) + " vs " + QString::number(expected, 'g', 17)));
   }
 
   void circleArcLengthParametersAreUniform() {
-    const auto circle = rheo::makeCurve(rheo::paperCircle());
+    const auto circle = rheo::makeCurve(posed(rheo::paperCircle(), Vec2(0.1, 0), 0.7, 2.5));
     // The circle's own answer (k / n) and the general one, from the arc-length table.
     for (const std::vector<double>& sigma :
          {circle->arcLengthParameters(37), circle->ClosedCurve::arcLengthParameters(37)}) {
@@ -265,7 +269,7 @@ private slots:
     QVERIFY(relativeError(circle->ClosedCurve::perimeter(), circle->perimeter()) < 1e-14);
     // Equal arcs on a circle are equal chords.
     const std::vector<Vec2> p = circle->resampleArcLength(37);
-    const double chord = 2.0 * 0.04 * std::sin(kPi / 37.0);
+    const double chord = 2.0 * 0.04 * 2.5 * std::sin(kPi / 37.0);  // posed: scaled by 2.5
     for (std::size_t k = 0; k < p.size(); ++k)
       QVERIFY(relativeError((p[(k + 1) % p.size()] - p[k]).norm(), chord) < 1e-12);
   }

@@ -215,13 +215,6 @@ private slots:
     QVERIFY(batch.snapshot().nodes == run.snapshot().nodes);
   }
 
-  // A long step's samples come from a fit of degree 2 q through exact values at 2 q + 1 points of the step
-  // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
-  // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
-  // reproduces, and the forces, smooth, come out as close.
-  // At rel_tol 1e-3 most long steps are of order 1, and 33 of their 116 degree-2 fits miss the forces; the
-  // second fit of those, of degree 10, must be used (without it 4 210 of the 6 001 samples came from fits,
-  // with it 5 893).
   // Which boundary nodes' distances a fitted step sums (a polynomial only on one side of one segment),
   // which fit their squared distance, which are evaluated at every sample.
   void distanceFitFollowsTheFeatures_data() {
@@ -239,8 +232,8 @@ private slots:
     std::vector<int> crossing(7, left);
     crossing[6] = right;  // a check point on the other side
     QTest::newRow("crosses the segment") << crossing << far << fit(ShapingRecorder::DistanceFit::Squared);
-    QTest::newRow("near the segment for its moves")
-        << std::vector<int>(7, left) << std::vector<double>{3e-6, 2e-6, 1e-6, 2.5e-6, 4e-6}
+    QTest::newRow("near the segment for how its distance changes")
+        << std::vector<int>(7, left) << std::vector<double>{5e-6, 4e-6, 3e-6, 4.5e-6, 6e-6}
         << fit(ShapingRecorder::DistanceFit::Squared);
     QTest::newRow("keeps a vertex") << std::vector<int>(7, 4 * 7 + BD::kStart) << far
                                     << fit(ShapingRecorder::DistanceFit::Squared);
@@ -250,6 +243,8 @@ private slots:
     std::vector<int> toVertex(7, left);
     toVertex[2] = 4 * 7 + BD::kEnd;
     QTest::newRow("moves on to a vertex") << toVertex << far << fit(ShapingRecorder::DistanceFit::Exact);
+    QTest::newRow("no exact points") << std::vector<int>{} << std::vector<double>{}
+                                     << fit(ShapingRecorder::DistanceFit::Exact);
   }
   void distanceFitFollowsTheFeatures() {
     QFETCH(std::vector<int>, features);
@@ -260,6 +255,13 @@ private slots:
     QCOMPARE(static_cast<int>(ShapingRecorder::distanceFit(features, squared)), expected);
   }
 
+  // A long step's samples come from a fit of degree 2 q through exact values at 2 q + 1 points of the step
+  // (core/step_fit.h). Against a run that evaluates every sample exactly, it must give the same numbers
+  // but for rounding: the squared RMS, the area and the squared distances are polynomials that the fit
+  // reproduces, and the forces, smooth, come out as close.
+  // At rel_tol 1e-3 most long steps are of order 1, and 33 of their 116 degree-2 fits miss the forces; the
+  // second fit of those, of degree 10, must be used (without it 4 210 of the 6 001 samples came from fits,
+  // with it 5 893).
   void fittedSamplesAreTheExactOnes_data() {
     QTest::addColumn<QString>("file");
     QTest::addColumn<double>("relTol");  // 0: the file's

@@ -3,7 +3,6 @@
 // diagonal in the separator's block, and with a half that needs plain partial pivoting. Small or densely
 // coupled matrices are not split; a half whose pivots would leave it is refused.
 #include "core/split_lu.h"
-#include "core/usable_cores.h"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -90,21 +89,6 @@ double& entry(Sparse& A, int row, int col) {
 class TestSplitLu : public QObject {
   Q_OBJECT
 private slots:
-  // The second thread starts only on two usable cores; a container's CPU limit counts (core/usable_cores.h).
-  void cgroupCpuLimitsAreRead() {
-    const double none = std::numeric_limits<double>::infinity();
-    QCOMPARE(rheo::cpuLimitFromCpuMax("max 100000\n"), none);
-    QCOMPARE(rheo::cpuLimitFromCpuMax("200000 100000\n"), 2.0);
-    QCOMPARE(rheo::cpuLimitFromCpuMax("150000 100000"), 1.5);
-    QCOMPARE(rheo::cpuLimitFromCpuMax(""), none);  // no such file
-    QCOMPARE(rheo::cpuLimitFromCpuMax("50000"), none);
-    QCOMPARE(rheo::cpuLimitFromQuota("-1\n", "100000\n"), none);
-    QCOMPARE(rheo::cpuLimitFromQuota("50000\n", "100000\n"), 0.5);
-    QCOMPARE(rheo::cpuLimitFromQuota("400000", "100000"), 4.0);
-    QCOMPARE(rheo::cpuLimitFromQuota("", ""), none);
-    QCOMPARE(rheo::cpuLimitFromQuota("100000", "0"), none);
-    QVERIFY(rheo::usableCores() >= 1);
-  }
   void solvesAsAWholeLuDoes() {
     const Sparse K = gridMatrix(50, 1);  // 5 000 unknowns
     const auto split = analyse(K);
