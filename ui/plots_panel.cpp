@@ -29,7 +29,8 @@ QString fingerForceKey(int finger, FingerForce which) {
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
-  rms_ = new TimeSeriesPlot(shapingRmsTitle(), tr("RMS error e (m)"), true, this);
+  // The title says what the error is; a longer axis title is cut off in a short plot.
+  rms_ = new TimeSeriesPlot(shapingRmsTitle(), tr("error (m)"), true, this);
   forces_ = new TimeSeriesPlot(tr("Contact forces"), tr("force (N)"), false, this);
   area_ = new TimeSeriesPlot(tr("Area dissimilarity |A \u2212 A_d|"), tr("area (m\u00b2)"), false, this);
   rms_->setObjectName(QStringLiteral("rmsPlot"));

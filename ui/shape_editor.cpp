@@ -269,11 +269,13 @@ void ShapeEditor::updateArea() {
     return;
   }
   const double mismatch = areaMismatch();
-  area_->setText(tr("Area: %1 mm\u00b2, the object's: %2 mm\u00b2 (%3%4 %)")
+  // Rounded to the 0.1 % shown before its sign is chosen: a mismatch of -1e-6 reads "+0.0 %", not "-0.0 %".
+  const double percent = std::round(mismatch * 1000.0) / 10.0 + 0.0;               // + 0.0: -0.0 becomes 0.0
+  area_->setText(tr("Area: %1 mm\u00b2, the object's: %2 mm\u00b2 (%3%4\u00a0%)")  // no break before the %
                      .arg(area * 1e6, 0, 'f', 1)
                      .arg(objectArea_ * 1e6, 0, 'f', 1)
-                     .arg(mismatch >= 0 ? QStringLiteral("+") : QString())
-                     .arg(mismatch * 100.0, 0, 'f', 1));
+                     .arg(percent >= 0 ? QStringLiteral("+") : QString())
+                     .arg(percent, 0, 'f', 1));
   warning_->setText(
       std::abs(mismatch) > kAreaWarningThreshold
           ? tr("The desired area differs from the object's by %1 %: the paper's shapes preserve "

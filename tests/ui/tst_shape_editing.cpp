@@ -132,6 +132,10 @@ private slots:
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     ScenarioDocument* doc = w.document();
+    // The default ellipse's area is the object's but for 1e-6 of it (pi a b against the disc's pi r^2):
+    // shown as no difference, without a minus sign.
+    auto* area = w.findChild<QLabel*>(QStringLiteral("desiredAreaLabel"));
+    QVERIFY2(area->text().endsWith(QStringLiteral("(+0.0\u00a0%)")), qPrintable(area->text()));
     typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredRotation")), QStringLiteral("90"));
     QVERIFY(std::abs(doc->scenario().target.rotation - M_PI / 2.0) < 1e-15);
     typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredCenterX")), QStringLiteral("5"));
@@ -148,6 +152,7 @@ private slots:
     // The area grows by 1.44: the warning names the difference.
     auto* warning = w.findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
     QVERIFY2(warning->text().contains(QStringLiteral("44.0 %")), qPrintable(warning->text()));
+    QVERIFY2(area->text().endsWith(QStringLiteral("(+44.0\u00a0%)")), qPrintable(area->text()));
     // "Scale to the object's area" brings it back within 2 %.
     QTest::mouseClick(w.findChild<QWidget*>(QStringLiteral("desiredMatchArea")), Qt::LeftButton);
     QVERIFY(std::abs(areaOf(doc->scenario().target) - doc->preview().initialArea) < 1e-12);
