@@ -176,7 +176,7 @@ int CoupledDynamics::rhs(const double* y, double* ydot, std::vector<ContactReadi
 template <class State>
 Vec2 CoupledDynamics::heldInternalForceOf(const State& state, int c) const {
   const HeldNode& h = m_.held[c];
-  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();  // elementTension()'s
+  const double viscous = m_.plant.viscous(), elastic = m_.plant.elastic();  // elementTension()'s terms
   Vec2 force = Vec2::Zero();
   for (int el : h.elements) {
     const auto [i, j] = m_.mesh.elements[el];
