@@ -200,11 +200,13 @@ ShapingRecorder::DistanceFit ShapingRecorder::distanceFit(const std::vector<int>
   // change of its distance between two neighbouring nodes of the fit counts as on one side: a heuristic
   // (the distance, a polynomial of degree q, could still dip further between two nodes), with a margin.
   // Squared would be right in any case, at the price of a square root per sample.
-  double nearest = std::sqrt(squared.front()), largestDistanceChange = 0.0;
+  double previous = std::sqrt(squared.front());
+  double nearest = previous, largestDistanceChange = 0.0;
   for (size_t j = 1; j < squared.size(); ++j) {
-    nearest = std::min(nearest, std::sqrt(squared[j]));
-    largestDistanceChange =
-        std::max(largestDistanceChange, std::abs(std::sqrt(squared[j]) - std::sqrt(squared[j - 1])));
+    const double distance = std::sqrt(squared[j]);
+    nearest = std::min(nearest, distance);
+    largestDistanceChange = std::max(largestDistanceChange, std::abs(distance - previous));
+    previous = distance;
   }
   return nearest > 2.0 * largestDistanceChange ? DistanceFit::Interior : DistanceFit::Squared;
 }
