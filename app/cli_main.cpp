@@ -43,9 +43,14 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   rheo::Scenario scenario;
   try {
     scenario = rheo::loadScenario(path);
-    if (tEnd > 0) scenario.integrator.tEnd = tEnd;
   } catch (const rheo::ScenarioError& e) {
     std::cerr << path << ": " << e.what() << "\n";
+    return kBadInput;
+  }
+  try {
+    if (tEnd > 0) rheo::setEndTime(scenario, tEnd);
+  } catch (const rheo::ScenarioError& e) {
+    std::cerr << path << " with --t-end " << tEnd << ": " << e.what() << "\n";
     return kBadInput;
   }
   std::unique_ptr<rheo::Simulation> sim;
@@ -57,6 +62,15 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   } catch (const std::exception& e) {  // the engine could not be set up for a reason not in the file
     std::cerr << path << ": cannot set up the run: " << e.what() << "\n";
     return kRunFailed;
+  }
+  // A folder that cannot be made is a usage error, found before the run rather than after it.
+  std::error_code folderError;
+  fs::create_directories(outDir, folderError);
+  if (folderError || !fs::is_directory(outDir)) {
+    std::cerr << "--out " << outDir << ": cannot make the folder"
+              << (folderError ? ": " + folderError.message() : std::string(" (a file has that name)"))
+              << "\n";
+    return kBadInput;
   }
   const auto start = std::chrono::steady_clock::now();
   const rheo::RunStatus status = sim->run();

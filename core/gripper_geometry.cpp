@@ -43,8 +43,12 @@ std::vector<ContactGeometry> fingerBoundaryContacts(const std::vector<Vec2>& bou
   identity.SetIdentity();
   for (int k = 0; k < n; ++k) {
     const Vec2 a = boundary[k] - c, b = boundary[(k + 1) % n] - c;
+    const b2Vec2 from = toB2(a), to = toB2(b);
+    // Box2D asserts an edge of non-zero length. One shorter than float rounding here (or not finite, in
+    // a run that is about to stop as diverged) touches nothing.
+    if (!(b2DistanceSquared(from, to) > 0.0f)) continue;
     b2EdgeShape edge;
-    edge.SetTwoSided(toB2(a), toB2(b));
+    edge.SetTwoSided(from, to);
     edge.m_radius = 0.0f;
     b2Manifold manifold;
     b2CollideEdgeAndCircle(&manifold, &edge, identity, &circle, identity);

@@ -34,7 +34,10 @@ GripPhase GripperSchedule::phase(double t) const {
 double GripperSchedule::start(GripPhase p) const { return starts_[static_cast<int>(p)]; }
 
 namespace {
-double progress(double t, double t0, double t1) { return smoothRamp((t - t0) / (t1 - t0)); }
+// A phase can be shorter than the rounding of its start time (t1 == t0): then it is a jump.
+double progress(double t, double t0, double t1) {
+  return t1 > t0 ? smoothRamp((t - t0) / (t1 - t0)) : (t >= t1 ? 1.0 : 0.0);
+}
 }  // namespace
 
 Vec2 GripperSchedule::handCentre(double t) const {

@@ -77,11 +77,18 @@ Mesh parseMeshJson(const std::string& jsonText) {
   Json doc;
   try {
     // A mesh file is 3 levels deep; refusing absurd nesting early keeps a hostile file cheap.
-    doc = Json::parse(jsonText, [](int depth, nlohmann::json::parse_event_t event, Json&) {
+    // A repeated key would keep only its last value, unseen: refused, as in scenario files.
+    std::vector<std::string> keys;
+    doc = Json::parse(jsonText, [&keys](int depth, nlohmann::json::parse_event_t event, Json& parsed) {
       if ((event == nlohmann::json::parse_event_t::object_start ||
            event == nlohmann::json::parse_event_t::array_start) &&
           depth >= kMaxMeshNesting)
         fail("", "nested deeper than " + std::to_string(kMaxMeshNesting) + " levels");
+      if (event == nlohmann::json::parse_event_t::key && depth == 1) {
+        std::string key = parsed.get<std::string>();
+        if (std::find(keys.begin(), keys.end(), key) != keys.end()) fail(key, "duplicate key");
+        keys.push_back(std::move(key));
+      }
       return true;
     });
   } catch (const nlohmann::json::parse_error& e) {
@@ -140,6 +147,26 @@ Mesh parseMeshJson(const std::string& jsonText) {
   }
   for (std::size_t k = 0; k < n; ++k)
     if (!used[k]) fail(element("nodes", k), "the node is in no element (it would be a free mass point)");
+  // One piece: a part joined to nothing the actuators hold would float free.
+  std::vector<std::vector<int>> neighbours(n);
+  for (const auto& [i, j] : mesh.elements) {
+    neighbours[static_cast<std::size_t>(i)].push_back(j);
+    neighbours[static_cast<std::size_t>(j)].push_back(i);
+  }
+  std::vector<char> reached(n, 0);
+  std::vector<int> queue = {0};
+  reached[0] = 1;
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (const int next : neighbours[static_cast<std::size_t>(queue[q])])
+      if (!reached[static_cast<std::size_t>(next)]) {
+        reached[static_cast<std::size_t>(next)] = 1;
+        queue.push_back(next);
+      }
+  if (queue.size() < n) {
+    const auto loose =
+        static_cast<std::size_t>(std::find(reached.begin(), reached.end(), 0) - reached.begin());
+    fail(element("nodes", loose), "no chain of elements joins this node to nodes[0]: the mesh is in pieces");
+  }
 
   const Json& boundary = requireArray(doc, "boundary");
   if (boundary.size() < 3) fail("boundary", "needs at least 3 nodes, got " + std::to_string(boundary.size()));

@@ -520,7 +520,7 @@ bool PickAndPlaceEngine::checkState() {
   for (int n = 0; n < mesh_.nodeCount(); ++n) {
     // Measured from where the object is carried, so that the transport itself is not an explosion.
     const double moved = (y.segment<2>(2 * n) - (mesh_.nodes[n] + hand - restCentroid_)).norm();
-    if (moved > 10.0 * objectSize_) {
+    if (!(moved <= 10.0 * objectSize_)) {  // NaN too
       status_ = RunStatus::Diverged;
       message_ = "the object exploded at t = " + formatNumber(t_, 6) + " s: node " + std::to_string(n) +
                  " moved " + formatNumber(moved, 4) + " m";
@@ -595,8 +595,11 @@ RunStatus PickAndPlaceEngine::advanceTo(double tRequested) {
   const double h = scenario_.gripper.macroStep;
   status_ = RunStatus::Running;
   stopRequested_ = false;
-  while (!stopRequested_) {
-    const double nextSample = static_cast<double>(sampleIndex_ + 1) * is.samplePeriod;
+  while (!stopRequested_ && t_ < end - 1e-9 * is.samplePeriod) {
+    double nextSample = static_cast<double>(sampleIndex_ + 1) * is.samplePeriod;
+    // When the end is not a whole number of periods, the last sample is at the end, less than a period
+    // after the one before.
+    if (nextSample > end + 1e-12 * end) nextSample = end;
     if (nextSample > tEnd + 1e-12 * end) break;
     while (t_ < nextSample) {
       const double remaining = nextSample - t_;

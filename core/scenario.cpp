@@ -8,6 +8,7 @@
 #include "core/json_messages.h"
 
 #include "core/mesh.h"
+#include "core/recording.h"
 
 #include <nlohmann/json.hpp>
 
@@ -51,10 +52,15 @@ constexpr int kMinBoundaryNodes = 3;
 constexpr int kMaxBoundaryNodes = 20000;
 constexpr long long kMaxTotalNodes = 200000;
 constexpr std::size_t kMaxShapePoints = 10000;
-constexpr double kMaxEndTime = 1e5;             // s
-constexpr double kMinSamplePeriod = 1e-5;       // s
-constexpr double kMaxSamples = 1e7;             // time-series rows per run
-constexpr double kMaxFrameNodePositions = 2e8;  // frames x nodes (16 bytes each: 3.2 GB)
+constexpr double kMaxEndTime = 1e5;        // s
+constexpr double kMinSamplePeriod = 1e-5;  // s
+constexpr double kMaxSamples = 1e7;        // time-series rows per run
+constexpr double kMaxSampleBytes = 2e9;    // the time series in memory
+constexpr double kMaxFrameBytes = 4e9;     // the frames in memory
+constexpr double kMinMaxStep = 1e-6;       // s
+constexpr double kMaxLeastSteps = 1e7;     // t_end / max_step
+constexpr double kMinAbsTol = 1e-15;       // m, a few times the rounding of a position 1 m out
+constexpr double kMaxCoordinate = 1e3;     // m, |x| and |y| of any place in a scene
 constexpr int kMaxSeedSamples = 100000;
 constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 
@@ -63,8 +69,19 @@ constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 
 std::string numberText(double x) { return Json(x).dump(); }
 
+// A key as a path names it: as written, or quoted and escaped as JSON when it holds a control
+// character (a NUL would end the message where it is printed).
+std::string keyName(std::string_view key) {
+  const bool plain = std::none_of(key.begin(), key.end(),
+                                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  return plain ? std::string(key) : quoteText(std::string(key));
+}
+
 std::string child(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
+  std::string out = path;
+  if (!out.empty()) out += '.';
+  out += keyName(key);
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -152,7 +169,7 @@ public:
       if (frame.isObject) {
         if (!frame.hasKey) continue;
         if (!out.empty()) out += '.';
-        out += frame.key;
+        out += keyName(frame.key);
       } else {
         out += '[' + std::to_string(frame.index) + ']';
       }
@@ -638,6 +655,14 @@ void requireFinite(double x, const std::string& path) {
 void requireFinite(const Vec2& p, const std::string& path) {
   require(p.allFinite(), path, "must be finite numbers");
 }
+// A place in the scene. A laboratory's places are metres apart; 1 km out a value is a slip of the pen, and
+// far enough out (1e155 m) the gripper's path length overflows and the hand becomes NaN.
+void requireInScene(const Vec2& p, const std::string& path) {
+  requireFinite(p, path);
+  require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate, path,
+          "must lie within 1000 m of the origin in x and y, got [" + numberText(p.x()) + ", " +
+              numberText(p.y()) + "]");
+}
 
 void validateShape(const ShapeSpec& spec, const std::string& path) {
   if (spec.points.size() > kMaxShapePoints)
@@ -645,7 +670,7 @@ void validateShape(const ShapeSpec& spec, const std::string& path) {
          std::to_string(spec.points.size()) + " points; at most " + std::to_string(kMaxShapePoints));
   for (std::size_t k = 0; k < spec.points.size(); ++k)
     requireFinite(spec.points[k], element(child(path, "points_m"), k));
-  requireFinite(spec.center, child(path, "center_m"));
+  requireInScene(spec.center, child(path, "center_m"));
   requireFinite(spec.rotation, child(path, "rotation_deg"));
   std::unique_ptr<ClosedCurve> curve;
   try {
@@ -696,8 +721,10 @@ void validateArm(const ArmParameters& arm, const std::string& path) {
   requirePositive(arm.l2, child(path, "l2_m"));
   requirePositive(arm.m1, child(path, "m1_kg"));
   requirePositive(arm.m2, child(path, "m2_kg"));
-  requireFinite(arm.lc1, child(path, "lc1_m"));
-  requireFinite(arm.lc2, child(path, "lc2_m"));
+  require(arm.lc1 >= 0.0 && arm.lc1 <= arm.l1, child(path, "lc1_m"),
+          "must lie on the link, in [0, l1_m = " + numberText(arm.l1) + " m], got " + numberText(arm.lc1));
+  require(arm.lc2 >= 0.0 && arm.lc2 <= arm.l2, child(path, "lc2_m"),
+          "must lie on the link, in [0, l2_m = " + numberText(arm.l2) + " m], got " + numberText(arm.lc2));
   requirePositive(arm.I1, child(path, "I1_kg_m2"));
   requirePositive(arm.I2, child(path, "I2_kg_m2"));
 }
@@ -732,7 +759,7 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
     require(static_cast<int>(a.bases.size()) == a.count, child(path, "bases"),
             std::to_string(a.bases.size()) + " bases for " + std::to_string(a.count) + " actuators");
     for (std::size_t k = 0; k < a.bases.size(); ++k)
-      requireFinite(a.bases[k], element(child(path, "bases"), k));
+      requireInScene(a.bases[k], element(child(path, "bases"), k));
   }
   require(a.elbowSign == 1 || a.elbowSign == -1, child(path, "elbow"),
           "must be 1 or -1, got " + std::to_string(a.elbowSign));
@@ -763,7 +790,13 @@ void validatePlanner(const PlannerOptions& p) {
           "must be in (0, 1e-2], got " + numberText(p.tolerance));
 }
 
-void validateIntegrator(const IntegratorSpec& i, long long nodeCount) {
+// What a run records per sample and per frame: the sizes the memory limits below are counted in.
+struct RecordSize {
+  long long nodes = 0, elements = 0;
+  int contacts = 0, fingers = 0;
+};
+
+void validateIntegrator(const IntegratorSpec& i, const RecordSize& size) {
   require(i.tEnd > 0.0 && i.tEnd <= kMaxEndTime, "integrator.t_end_s",
           "must be in (0, 1e5] s, got " + numberText(i.tEnd));
   require(i.samplePeriod >= kMinSamplePeriod && i.samplePeriod <= i.tEnd, "integrator.sample_period_s",
@@ -774,15 +807,27 @@ void validateIntegrator(const IntegratorSpec& i, long long nodeCount) {
   require(
       i.framePeriod >= i.samplePeriod, "integrator.frame_period_s",
       "must be >= sample_period_s = " + numberText(i.samplePeriod) + " s, got " + numberText(i.framePeriod));
-  require((i.tEnd / i.framePeriod + 1.0) * static_cast<double>(nodeCount) <= kMaxFrameNodePositions,
-          "integrator.frame_period_s",
-          "frames of " + std::to_string(nodeCount) + " nodes every " + numberText(i.framePeriod) +
-              " s would hold more than 2e8 node positions (3.2 GB); raise the period");
+  const double samples = std::floor(i.tEnd / i.samplePeriod) + 2.0;
+  const double sampleBytes = static_cast<double>(sizeof(Sample)) +
+                             static_cast<double>(size.contacts) * sizeof(Eigen::Vector2d) +
+                             static_cast<double>(size.fingers) * sizeof(FingerSample);
+  require(samples * sampleBytes <= kMaxSampleBytes, "integrator.sample_period_s",
+          std::to_string(static_cast<long long>(samples)) + " samples of " + std::to_string(size.contacts) +
+              " contact forces would take more than 2 GB of memory; raise the period");
+  const double frameBytes = 8.0 * static_cast<double>(size.nodes) + 4.0 * static_cast<double>(size.elements);
+  require((i.tEnd / i.framePeriod + 1.0) * frameBytes <= kMaxFrameBytes, "integrator.frame_period_s",
+          "frames of " + std::to_string(size.nodes) + " nodes and " + std::to_string(size.elements) +
+              " elements every " + numberText(i.framePeriod) +
+              " s would take more than 4 GB of memory; raise the period");
   require(i.relTol >= 1e-12 && i.relTol <= 1e-2, "integrator.rel_tol",
           "must be in [1e-12, 1e-2], got " + numberText(i.relTol));
-  require(i.absTolPosition > 0.0 && i.absTolPosition <= 1e-3, "integrator.abs_tol_m",
-          "must be in (0, 1e-3] m, got " + numberText(i.absTolPosition));
-  requirePositive(i.maxStep, "integrator.max_step_s");
+  require(i.absTolPosition >= kMinAbsTol && i.absTolPosition <= 1e-3, "integrator.abs_tol_m",
+          "must be in [1e-15, 1e-3] m, got " + numberText(i.absTolPosition));
+  require(i.maxStep >= kMinMaxStep, "integrator.max_step_s",
+          "must be >= 1e-6 s, got " + numberText(i.maxStep));
+  require(i.tEnd / i.maxStep <= kMaxLeastSteps, "integrator.max_step_s",
+          "t_end_s / max_step_s = " + std::to_string(static_cast<long long>(std::ceil(i.tEnd / i.maxStep))) +
+              " steps at least; at most 1e7 (raise max_step_s)");
 }
 
 void validateGripper(const GripperSpec& g) {
@@ -790,15 +835,15 @@ void validateGripper(const GripperSpec& g) {
   require(g.gripForce >= 0.0, "gripper.grip_force_N", "must be >= 0, got " + numberText(g.gripForce));
   require(g.gravity >= 0.0, "gripper.gravity_m_per_s2", "must be >= 0, got " + numberText(g.gravity));
   requirePositive(g.fingertipRadius, "gripper.fingertip_radius_m");
-  requireFinite(g.pickPosition, "gripper.pick_position_m");
-  requireFinite(g.placePosition, "gripper.place_position_m");
+  requireInScene(g.pickPosition, "gripper.pick_position_m");
+  requireInScene(g.placePosition, "gripper.place_position_m");
   require(g.duration > 0.0 && g.duration <= kMaxEndTime, "gripper.duration_s",
           "must be in (0, 1e5] s, got " + numberText(g.duration));
   require(g.openRadius > g.fingertipRadius, "gripper.open_radius_m",
           "must be larger than fingertip_radius_m (" + numberText(g.fingertipRadius) + "), got " +
               numberText(g.openRadius));
   for (std::size_t k = 0; k < g.waypoints.size(); ++k)
-    requireFinite(g.waypoints[k], element("gripper.waypoints_m", k));
+    requireInScene(g.waypoints[k], element("gripper.waypoints_m", k));
   const std::pair<const char*, double> phases[] = {
       {"gripper.approach_s", g.approachTime}, {"gripper.close_s", g.closeTime},
       {"gripper.squeeze_s", g.squeezeTime},   {"gripper.lift_s", g.liftTime},
@@ -814,8 +859,8 @@ void validateGripper(const GripperSpec& g) {
               numberText(g.duration) + " s");
   for (std::size_t k = 0; k < g.walls.size(); ++k) {
     const std::string path = element("gripper.walls_m", k);
-    requireFinite(g.walls[k].lower, path);
-    requireFinite(g.walls[k].upper, path);
+    requireInScene(g.walls[k].lower, path);
+    requireInScene(g.walls[k].upper, path);
     require(g.walls[k].upper.x() > g.walls[k].lower.x() && g.walls[k].upper.y() > g.walls[k].lower.y(), path,
             "the second corner must be above and right of the first");
   }
@@ -833,15 +878,47 @@ std::string messageOf(const ScenarioError& e) {
   return e.field().empty() ? what : what.substr(e.field().size() + 2);
 }
 
-// Loads the mesh file to check it and to learn its node counts. Returns {boundary nodes, nodes}.
-std::pair<int, long long> checkMeshFile(const std::string& resolved) {
+struct MeshCounts {
+  int boundary = 0;
+  long long nodes = 0, elements = 0;
+};
+
+// Loads the mesh file to check it and to learn its counts.
+MeshCounts checkMeshFile(const std::string& resolved) {
   try {
     const Mesh mesh = loadMeshFile(resolved);
-    return {static_cast<int>(mesh.boundary.size()), mesh.nodeCount()};
+    return {static_cast<int>(mesh.boundary.size()), mesh.nodeCount(),
+            static_cast<long long>(mesh.elements.size())};
   } catch (const ScenarioError& e) {
     if (e.field() == "file") fail("object.mesh.file", messageOf(e));
     fail("object.mesh.file", "in " + resolved + ": " + e.what());
   }
+}
+
+// The mesh's counts, from its file or the generated mesh's (a planar triangulation of N nodes has at most
+// 3 N elements).
+MeshCounts meshCounts(const MeshSpec& mesh) {
+  if (!mesh.file.empty()) return checkMeshFile(mesh.file);
+  const long long nodes = validateMeshCounts(mesh);
+  return {mesh.boundaryNodes, nodes, 3 * nodes};
+}
+
+void validateIntegrator(const Scenario& s, const MeshCounts& mesh) {
+  const bool pickAndPlace = s.type == ScenarioType::PickAndPlace;
+  validateIntegrator(s.integrator,
+                     {mesh.nodes, mesh.elements, pickAndPlace ? 3 : s.actuators.count, pickAndPlace ? 3 : 0});
+}
+
+// Every value check after the object's shape and mesh, in the order of the document.
+void validateBeyondTheObject(const Scenario& s, const MeshCounts& mesh) {
+  validateMaterial(s.plant, "material.plant");
+  validateMaterial(s.model, "material.model");
+  validateShape(s.target, "target");
+  validateActuators(s.actuators, mesh.boundary);
+  validateController(s.controller);
+  validatePlanner(s.planner);
+  validateIntegrator(s, mesh);
+  validateGripper(s.gripper);
 }
 
 std::string resolvePath(const std::string& baseDir, const std::string& file) {
@@ -927,25 +1004,21 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
 
   // Values.
   validateShape(s.initialShape, "object.shape");
-  long long nodeCount = 0;
-  int boundaryNodes = 0;
-  if (s.mesh.file.empty()) {
-    nodeCount = validateMeshCounts(s.mesh);
-    boundaryNodes = s.mesh.boundaryNodes;
-  } else {
-    s.mesh.file = resolvePath(baseDir, s.mesh.file);
-    std::tie(boundaryNodes, nodeCount) = checkMeshFile(s.mesh.file);
-    s.mesh.boundaryNodes = boundaryNodes;  // what the file holds, for whoever reads the spec next
-  }
-  validateMaterial(s.plant, "material.plant");
-  validateMaterial(s.model, "material.model");
-  validateShape(s.target, "target");
-  validateActuators(s.actuators, boundaryNodes);
-  validateController(s.controller);
-  validatePlanner(s.planner);
-  validateIntegrator(s.integrator, nodeCount);
-  validateGripper(s.gripper);
+  if (!s.mesh.file.empty()) s.mesh.file = resolvePath(baseDir, s.mesh.file);
+  const MeshCounts mesh = meshCounts(s.mesh);
+  s.mesh.boundaryNodes = mesh.boundary;  // for a file: what it holds, for whoever reads the spec next
+  validateBeyondTheObject(s, mesh);
   return s;
+}
+
+void checkScenario(const Scenario& scenario) {
+  validateShape(scenario.initialShape, "object.shape");
+  validateBeyondTheObject(scenario, meshCounts(scenario.mesh));
+}
+
+void setEndTime(Scenario& scenario, double tEnd) {
+  scenario.integrator.tEnd = tEnd;
+  validateIntegrator(scenario, meshCounts(scenario.mesh));
 }
 
 Scenario loadScenario(const std::string& path) {

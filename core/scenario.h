@@ -150,6 +150,12 @@ private:
 Scenario parseScenario(const std::string& jsonText, const std::string& baseDir = ".");
 /// Reads and parses a scenario file. Throws ScenarioError (field "file" when it cannot be read).
 Scenario loadScenario(const std::string& path);
+/// Checks a scenario's values against the documented limits, as reading a file does: for scenarios
+/// edited in memory (the GUI), which must stay savable and runnable. Throws ScenarioError naming the field.
+void checkScenario(const Scenario& scenario);
+/// Replaces the end time (s), as rheoshape-cli's --t-end does, and checks the integrator's fields again:
+/// the limits on samples, frames and steps depend on it. Throws ScenarioError naming the field.
+void setEndTime(Scenario& scenario, double tEnd);
 /// Writes the scenario as JSON text (every field, so the file documents itself).
 std::string scenarioToJson(const Scenario& scenario);
 /// Writes atomically (temporary file in the same folder, then rename). Throws std::runtime_error.

@@ -744,17 +744,24 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
       requireShapeParameterPositive("a", spec.a);
       requireShapeParameterPositive("b", spec.b);
       requireShapeParameterPositive("exponent", spec.exponent);
+      // Beyond these the shape is a cross or a rectangle to rounding, and Gamma(1 + 2/n) overflows
+      // below 0.006.
+      if (!(spec.exponent >= kMinSuperellipseExponent && spec.exponent <= kMaxSuperellipseExponent))
+        reject("exponent", "must be in [0.1, 100], got " + formatNumber(spec.exponent));
       break;
     case ShapeKind::Star:
       requireShapeParameterPositive("radius", spec.radius);
-      if (spec.lobes < 2) reject("lobes", "must be >= 2, got " + std::to_string(spec.lobes));
+      if (spec.lobes < 2 || spec.lobes > kMaxStarLobes)
+        reject("lobes", "must be in [2, 64], got " + std::to_string(spec.lobes));
       requireShapeParameterFinite("amplitude", spec.amplitude);
       if (!(spec.amplitude >= 0.0 && spec.amplitude < 1.0))
         reject("amplitude", "must be in [0, 1), got " + formatNumber(spec.amplitude));
       break;
     case ShapeKind::Polygon: validatePoints(spec, true); break;
     case ShapeKind::BSpline: {
-      if (spec.degree < 1) reject("degree", "must be >= 1, got " + std::to_string(spec.degree));
+      // The area's quadrature is exact up to degree 11 (BSplineCurve::area), and a point costs degree^2.
+      if (spec.degree < 1 || spec.degree > kMaxBSplineDegree)
+        reject("degree", "must be in [1, 11], got " + std::to_string(spec.degree));
       validatePoints(spec, spec.degree == 1);
       const int n = static_cast<int>(spec.points.size());
       if (spec.degree >= n)

@@ -17,13 +17,18 @@ enum class ShapeKind { Circle, Ellipse, Superellipse, Star, Polygon, BSpline };
 std::string toString(ShapeKind kind);  // "circle", "ellipse", ... (the scenario file's names)
 bool shapeKindFromString(const std::string& name, ShapeKind* kind);
 
+// The ranges makeCurve() accepts (docs/scenario-format.md; the shape editor's fields have the same).
+constexpr double kMinSuperellipseExponent = 0.1, kMaxSuperellipseExponent = 100.0;
+constexpr int kMaxStarLobes = 64;
+constexpr int kMaxBSplineDegree = 11;
+
 /// A plain description of a shape, as stored in a scenario. Defaults: the paper's circle (d = 0.08 m).
 struct ShapeSpec {
   ShapeKind kind = ShapeKind::Circle;
   double radius = 0.04;      // m, circle; star: mean radius
   double a = 0.05;           // m, semi-axis along x (ellipse, superellipse)
   double b = 0.032;          // m, semi-axis along y (ellipse, superellipse)
-  double exponent = 4.0;     // superellipse |x/a|^n + |y/b|^n = 1, n > 0
+  double exponent = 4.0;     // superellipse |x/a|^n + |y/b|^n = 1, n in [0.1, 100]
   int lobes = 5;             // star: r(t) = radius * (1 + amplitude * cos(lobes * t))
   double amplitude = 0.2;    // star, dimensionless, in [0, 1)
   std::vector<Vec2> points;  // m, polygon vertices or B-spline control points, counter-clockwise

@@ -218,9 +218,9 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode, const EngineChe
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
   options.secondOrderSize = checks.wholeNewton ? 0 : 2 * mesh_.nodeCount();  // reduced: 2N unknowns
+  // One absolute tolerance for the whole state: positions and internal states in m, velocities in m/s
+  // (the same number per second, docs/scenario-format.md).
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);
-  options.absTol.segment(dynamics->velocityOffset(), 2 * mesh_.nodeCount())
-      .setConstant(is.absTolPosition / 1.0);
   const CoupledDynamics* dyn = dynamics.get();
   integrator = std::make_unique<StiffIntegrator>(
       dynamics->restState(), 0.0, [dyn](double, const double* y, double* yd) { return dyn->rhs(y, yd); },
@@ -293,10 +293,13 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
   const double tEnd = std::min(tRequested, is.tEnd);
   status_ = RunStatus::Running;
   stopRequested = false;
-  while (!stopRequested) {
-    const double nextSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
-    if (nextSample > tEnd + 1e-12 * is.tEnd) break;
-    const double tSample = std::min(nextSample, is.tEnd);
+  while (!stopRequested && t_ < is.tEnd - 1e-9 * is.samplePeriod) {
+    double tSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
+    // When t_end is not a whole number of periods, the last sample is at t_end, less than a period
+    // after the one before.
+    if (tSample > is.tEnd + 1e-12 * is.tEnd) tSample = is.tEnd;
+    if (tSample > tEnd + 1e-12 * is.tEnd) break;
+    tSample = std::min(tSample, is.tEnd);
     // Step until the last step covers the sample time; every step's state is checked.
     while (integrator->time() < tSample) {
       recordPending();

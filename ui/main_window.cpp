@@ -107,6 +107,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   runControls_ = new RunControls(controller_);
   previewStatus_ = new QLabel;
+  previewStatus_->setObjectName(QStringLiteral("previewStatus"));
   statusBar()->addPermanentWidget(previewStatus_);
 
   buildActions();

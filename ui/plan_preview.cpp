@@ -11,6 +11,7 @@ PlanPreview buildPlanPreview(const Scenario& scenario) {
   preview.initialArea = areaOf(scenario.initialShape);
   preview.desiredArea = areaOf(scenario.target);
   try {
+    checkScenario(scenario);  // an edited value out of the file's limits would not save, or not run
     auto simulation = std::make_shared<const Simulation>(scenario, SetupMode::Preview);
     preview.mesh = simulation->mesh();
     preview.contacts = simulation->contacts();

@@ -64,17 +64,17 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   a_ = length(QStringLiteral("A"), tr("Semi-axis along x"));
   b_ = length(QStringLiteral("B"), tr("Semi-axis along y"));
   squareA_ = length(QStringLiteral("SquareA"), tr("Distance of each vertex from the centre (half diagonal)"));
-  exponent_ = makeQuantityBox(this, prefix + QStringLiteral("Exponent"), {}, 0.1, 100.0, 0.5,
-                              tr("|x/a|^n + |y/b|^n = 1"));
+  exponent_ = makeQuantityBox(this, prefix + QStringLiteral("Exponent"), {}, kMinSuperellipseExponent,
+                              kMaxSuperellipseExponent, 0.5, tr("|x/a|^n + |y/b|^n = 1"));
   amplitude_ = makeQuantityBox(this, prefix + QStringLiteral("Amplitude"), {}, 0.0, 0.99, 0.05,
                                tr("r(t) = radius (1 + amplitude cos(lobes t)), in [0, 1)"));
   lobes_ = new QSpinBox(this);
   lobes_->setObjectName(prefix + QStringLiteral("Lobes"));
-  lobes_->setRange(1, 64);
+  lobes_->setRange(2, kMaxStarLobes);
   lobes_->setKeyboardTracking(false);
   degree_ = new QSpinBox(this);
   degree_->setObjectName(prefix + QStringLiteral("Degree"));
-  degree_->setRange(1, 7);
+  degree_->setRange(1, kMaxBSplineDegree);
   degree_->setKeyboardTracking(false);
   degree_->setToolTip(tr("1: the polygon through the control points; 3: a smooth cubic"));
 

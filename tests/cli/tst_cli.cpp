@@ -179,6 +179,37 @@ private slots:
     QVERIFY2(bad.err.contains("elements[1]"), qPrintable(bad.err));
   }
 
+  void endBetweenTwoSamplesIsSampled() {
+    // 0.015 s is not a whole number of 0.01 s periods: the last sample is at 0.015 s, and the run is ok.
+    QTemporaryDir out;
+    const Result r = runCli({"run", scenarioPath("default.json"), "--out", out.path(), "--t-end", "0.015"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const QStringList ts = readLines(out.filePath("timeseries.csv"));
+    QCOMPARE(ts.size(), 1 + 3);  // header, 0, 0.01, 0.015 s
+    QCOMPARE(ts.last().split(',').first().toDouble(), 0.015);
+  }
+
+  void tEndIsCheckedAsTheFileWouldBe() {
+    // A 0.1 s run sampled every 10 us is fine; at --t-end 1e5 it would be 1e10 samples.
+    QTemporaryDir dir;
+    const QString path = writeScenario(dir, "fine.json", R"({"format": "rheoshape-scenario", "version": 1,
+        "integrator": {"t_end_s": 0.1, "sample_period_s": 1e-5, "frame_period_s": 0.01}})");
+    QCOMPARE(runCli({"validate", path}).exitCode, 0);
+    const Result r = runCli({"run", path, "--out", dir.filePath("o"), "--t-end", "100000"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--t-end") && r.err.contains("integrator.sample_period_s"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
+  }
+
+  void outFolderThatCannotBeMadeIsAUsageError() {
+    QTemporaryDir dir;
+    const QString blocker = writeScenario(dir, "a-file", "x");  // a file where the folder should go
+    const Result r =
+        runCli({"run", scenarioPath("default.json"), "--out", blocker + "/o", "--t-end", "0.01"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--out"), qPrintable(r.err));
+  }
+
   void divergingRunStopsAndKeepsItsRecord() {
     // Gains far beyond what the loose tolerances resolve: the integrator fails within milliseconds;
     // the run must stop with status diverged (exit 1), say why, and keep what it recorded.

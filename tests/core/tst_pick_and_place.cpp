@@ -1,8 +1,10 @@
 // Pick and place with the three-finger gripper (paper Set 2, issue 4): the friction budget and slip,
 // action and reaction, no penetration, walls that stop fingers, the shape error with the shape servo off
 // and on (attached pads, as the paper assumes, and friction pads), and the smallest grip force that holds.
+#include "core/gripper_geometry.h"
 #include "core/gripper_path.h"
 #include "core/pick_and_place.h"
+#include "core/simulation.h"
 
 #include <QtTest>
 
@@ -346,6 +348,43 @@ private slots:
     QVERIFY((sc.handCentre(5.5) - Vec2(0.05, 0.1)).norm() < 1e-15);
     QVERIFY((sc.handCentre(3.0) - g.pickPosition).norm() == 0.0);
     QVERIFY((sc.handCentre(9.0) - g.placePosition).norm() < 1e-15);
+  }
+
+  // A phase shorter than the rounding of its start time (3.5 s + 1e-20 s == 3.5 s) is a jump, not 0 / 0:
+  // the hand stays finite (it reached Box2D as NaN and aborted the process).
+  void aVanishingPhaseIsAJump() {
+    GripperSpec g;
+    g.carryTime = 1e-20;
+    const GripperSchedule sc(g);
+    QCOMPARE(sc.start(GripPhase::Carry), sc.start(GripPhase::Lower));
+    for (const double t : {3.49, 3.5, 3.51})
+      QVERIFY2(sc.handCentre(t).allFinite() && std::isfinite(sc.weightShare(t)),
+               qPrintable(QString::number(t)));
+    QCOMPARE(sc.handCentre(3.5), g.placePosition);
+    QCOMPARE(sc.handCentre(3.49), g.pickPosition);
+  }
+
+  // Box2D asserts an edge of non-zero length: a boundary edge that is a point in float, or not finite,
+  // touches nothing instead.
+  void degenerateBoundaryEdgesTouchNothing() {
+    const std::vector<Vec2> square = {{0.0, 0.0}, {0.01, 0.0}, {0.01, 0.01}, {0.0, 0.01}};
+    QCOMPARE(fingerBoundaryContacts(square, Vec2(0.005, -0.005), 0.004, 0.002).size(), size_t(1));
+    std::vector<Vec2> collapsed = square;
+    collapsed.insert(collapsed.begin() + 1, Vec2(1e-12, 0.0));  // 1e-12 m: one float with (0, 0)
+    QCOMPARE(fingerBoundaryContacts(collapsed, Vec2(0.005, -0.005), 0.004, 0.002).size(), size_t(1));
+    QVERIFY(fingerBoundaryContacts(square, Vec2(std::nan(""), 0.0), 0.004, 0.002).empty());
+  }
+
+  // When the end is not a whole number of sample periods, the last sample is at the end.
+  void theLastSampleIsAtTheEnd() {
+    Scenario s = paperSet2(false);
+    s.integrator.tEnd = 0.105;
+    Simulation sim(s, SetupMode::Batch);
+    QVERIFY(sim.run() == RunStatus::Finished);
+    const std::vector<Sample>& samples = sim.recording().samples;
+    QCOMPARE(samples.size(), size_t(1 + 10 + 1));  // 0, 0.01 ... 0.1, 0.105 s
+    QCOMPARE(samples.back().t, 0.105);
+    QVERIFY(std::abs(samples[samples.size() - 2].t - 0.1) < 1e-15);
   }
 
   // The dough's reduced Newton solve changes the round-off, not the run: shape control off (the case with

@@ -514,9 +514,36 @@ private slots:
         "integrator.frame_period_s", "raise the period");
     row("loose rel tol", doc(R"("integrator": {"rel_tol": 0.1})"), "integrator.rel_tol", "[1e-12, 1e-2]");
     row("tight rel tol", doc(R"("integrator": {"rel_tol": 1e-13})"), "integrator.rel_tol", "[1e-12, 1e-2]");
-    row("zero abs tol", doc(R"("integrator": {"abs_tol_m": 0})"), "integrator.abs_tol_m", "(0, 1e-3] m");
-    row("loose abs tol", doc(R"("integrator": {"abs_tol_m": 0.01})"), "integrator.abs_tol_m", "(0, 1e-3] m");
-    row("zero max step", doc(R"("integrator": {"max_step_s": 0})"), "integrator.max_step_s", "must be > 0");
+    row("zero abs tol", doc(R"("integrator": {"abs_tol_m": 0})"), "integrator.abs_tol_m", "[1e-15, 1e-3] m");
+    row("abs tol below rounding", doc(R"("integrator": {"abs_tol_m": 1e-20})"), "integrator.abs_tol_m",
+        "[1e-15, 1e-3] m");
+    row("loose abs tol", doc(R"("integrator": {"abs_tol_m": 0.01})"), "integrator.abs_tol_m",
+        "[1e-15, 1e-3] m");
+    row("zero max step", doc(R"("integrator": {"max_step_s": 0})"), "integrator.max_step_s", ">= 1e-6 s");
+    row("tiny max step", doc(R"("integrator": {"max_step_s": 1e-300})"), "integrator.max_step_s",
+        ">= 1e-6 s");
+    row("too many least steps",
+        doc(R"("integrator": {"t_end_s": 1e5, "sample_period_s": 100, "frame_period_s": 100,
+                                          "max_step_s": 1e-3})"),
+        "integrator.max_step_s", "= 100000000 steps at least; at most 1e7");
+    // 1e7 samples pass the count, but with 36 contact forces each they would take 6.9 GB.
+    row("samples too large for memory", doc(R"("integrator": {"t_end_s": 1e5})"),
+        "integrator.sample_period_s", "36 contact forces would take more than 2 GB");
+    // Places.
+    row("far centre", doc(R"("target": {"center_m": [2000, 0]})"), "target.center_m",
+        "within 1000 m of the origin");
+    row("far base", doc(R"("actuators": {"count": 1, "bases": [[0, -1e155]]})"), "actuators.bases[0]",
+        "within 1000 m of the origin");
+    row("far place", doc(R"("gripper": {"place_position_m": [1e155, 1e155]})"), "gripper.place_position_m",
+        "within 1000 m of the origin");
+    row("far waypoint", doc(R"("gripper": {"waypoints_m": [[0.1, 0], [0, 1e4]]})"), "gripper.waypoints_m[1]",
+        "within 1000 m of the origin");
+    row("far wall", doc(R"("gripper": {"walls_m": [[[-1e9, 0.1], [0.2, 0.2]]]})"), "gripper.walls_m[0]",
+        "within 1000 m of the origin");
+    row("centre of mass off the link", doc(R"("actuators": {"arm": {"lc1_m": 1e300}})"),
+        "actuators.arm.lc1_m", "must lie on the link, in [0, l1_m = 0.06 m]");
+    row("negative centre of mass", doc(R"("actuators": {"arm": {"lc2_m": -0.01}})"), "actuators.arm.lc2_m",
+        "must lie on the link");
     // Controller.
     row("zero kp", doc(R"("controller": {"kp_per_s2": 0})"), "controller.kp_per_s2", "must be > 0");
     row("negative kd", doc(R"("controller": {"kd_per_s": -50})"), "controller.kd_per_s", "must be > 0");
@@ -565,11 +592,23 @@ private slots:
     row("zero scale", doc(R"("target": {"scale": 0})"), "target", "scale: must be > 0");
     row("superellipse exponent", doc(R"("target": {"kind": "superellipse", "exponent": -2})"), "target",
         "exponent: must be > 0");
+    row("superellipse exponent tiny", doc(R"("target": {"kind": "superellipse", "exponent": 0.001})"),
+        "target", "exponent: must be in [0.1, 100]");
+    row("superellipse exponent huge", doc(R"("target": {"kind": "superellipse", "exponent": 1000})"),
+        "target", "exponent: must be in [0.1, 100]");
+    row("star lobes", doc(R"("object": {"shape": {"kind": "star", "lobes": 2147483647}})"), "object.shape",
+        "lobes: must be in [2, 64]");
     row("polygon too few points", doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.1, 0]]})"),
         "target", "points: need at least 3");
     row("bspline degree", doc(R"("target": {"kind": "bspline", "degree": 4,
         "points_m": [[0.05, 0], [0, 0.05], [-0.05, 0], [0, -0.05]]})"),
         "target", "degree: must be <");
+    row("bspline degree too high", doc(R"("target": {"kind": "bspline", "degree": 12, "points_m": [
+        [0.05, 0], [0.04, 0.03], [0.02, 0.045], [0, 0.05], [-0.02, 0.045], [-0.04, 0.03], [-0.05, 0],
+        [-0.04, -0.03], [-0.02, -0.045], [0, -0.05], [0.02, -0.045], [0.04, -0.03], [0.05, -0.01]]})"),
+        "target", "degree: must be in [1, 11]");
+    // A NUL in a key would cut the printed message short: the key is named quoted and escaped.
+    row("control character in a key", doc(R"("na\u0000me": "x")"), R"("na\u0000me")", "unknown key");
     row("self-intersecting polygon",
         doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0, 0.05], [0.2, 0], [0.2, 0.1]]})"),
         "target", "crosses itself");
@@ -916,6 +955,8 @@ private slots:
     row("nested too deep", squareMeshWith("boundary", std::string(40, '[') + std::string(40, ']')), "",
         "nested deeper than 16 levels");
     row("unknown key", R"({"node": []})", "node", "unknown key");
+    row("duplicate key", squareMeshWith("boundary", R"([0, 1, 2, 3], "boundary": [3, 2, 1, 0])"), "boundary",
+        "duplicate key");
     row("nodes missing", R"({"elements": [], "boundary": []})", "nodes", "missing");
     row("nodes not an array", squareMeshWith("nodes", "5"), "nodes", "expected an array");
     row("too few nodes", squareMeshWith("nodes", "[[0, 0], [1, 0]]"), "nodes", "at least 3 nodes");
@@ -953,6 +994,12 @@ private slots:
             "elements": )" +
             elements8 + R"(, "boundary": [0, 1, 2, 3]})",
         "nodes[5]", "in no element");
+    row("two pieces",
+        R"({"nodes": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05], [0.2, 0], [0.3, 0], [0.25, 0.05]],
+            "elements": )" +
+            elements8.substr(0, elements8.size() - 1) +
+            R"(, [5, 6], [6, 7], [7, 5]], "boundary": [0, 1, 2, 3]})",
+        "nodes[5]", "the mesh is in pieces");
     row("clockwise boundary", squareMeshWith("boundary", "[3, 2, 1, 0]"), "boundary", "clockwise");
     row("repeated boundary node", squareMeshWith("boundary", "[0, 1, 2, 3, 0]"), "boundary[4]",
         "node 0 is already on the boundary at boundary[0]");

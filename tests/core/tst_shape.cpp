@@ -555,7 +555,11 @@ private slots:
     s = star(5, -0.1);
     QTest::newRow("negative amplitude") << s << "amplitude:";
     s = star(1, 0.2);
-    QTest::newRow("one lobe") << s << "lobes: must be >= 2, got 1";
+    QTest::newRow("one lobe") << s << "lobes: must be in [2, 64], got 1";
+    s = star(65, 0.2);
+    QTest::newRow("65 lobes") << s << "lobes: must be in [2, 64], got 65";
+    s = superellipse(0.05);
+    QTest::newRow("superellipse n=0.05") << s << "exponent: must be in [0.1, 100], got 0.05";
     s = polygon({Vec2(0, 0), Vec2(1, 0)});
     QTest::newRow("two points") << s << "points: need at least 3, got 2";
     s = polygon({Vec2(0, 0), Vec2(1, 0), Vec2(nan, 1)});
@@ -569,7 +573,7 @@ private slots:
     s = bspline({Vec2(0, 0), Vec2(0, 1), Vec2(1, 1), Vec2(1, 0)}, 2);
     QTest::newRow("clockwise bspline") << s << "points: are clockwise";
     s = bspline(irregularPoints(), 0);
-    QTest::newRow("degree 0") << s << "degree: must be >= 1, got 0";
+    QTest::newRow("degree 0") << s << "degree: must be in [1, 11], got 0";
     s = bspline(rheo::paperSquare().points, 4);
     QTest::newRow("degree = point count") << s << "degree: must be < the number of points (4), got 4";
     s = posed(rheo::paperCircle(), Vec2(0, 0), 0.0, 0.0);

@@ -9,8 +9,10 @@
 #include "ui/simulation_controller.h"
 #include "ui/time_series_plot.h"
 
+#include <QAction>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QLogValueAxis>
 #include <QSlider>
 #include <QTabBar>
@@ -129,6 +131,33 @@ private slots:
     QTRY_VERIFY(w.plots()->rmsPlot()->archivedRunCount() == 1);
     QCOMPARE(w.plots()->rmsPlot()->traceData(QStringLiteral("rms")).size(), qsizetype(1));
     QVERIFY(w.plots()->rmsPlot()->archivedTraceNames().first().contains(QStringLiteral("36 act.")));
+  }
+
+  // A value the file format refuses (a largest step of 1 ns: at least 6e10 steps for 60 s) is refused
+  // in the window too, naming the field, and the run cannot start: before, the engine took it and ran
+  // for hours.
+  void anEditOutsideTheFilesLimitsIsRefused() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTabBar* bar = w.editorTabs()->tabBar();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
+    auto* maxStep = w.findChild<QDoubleSpinBox*>(QStringLiteral("maxStep"));
+    QVERIFY(maxStep);
+    maxStep->setFocus();
+    maxStep->selectAll();
+    QTest::keyClicks(maxStep, QStringLiteral("1e-9"));
+    QTest::keyClick(maxStep, Qt::Key_Return);
+    QCOMPARE(w.document()->scenario().integrator.maxStep, 1e-9);
+    auto* status = w.findChild<QLabel*>(QStringLiteral("previewStatus"));
+    QVERIFY(status);
+    QTRY_VERIFY2(status->text().contains(QStringLiteral("integrator.max_step_s")),
+                 qPrintable(status->text()));
+    auto* run = w.findChild<QAction*>(QStringLiteral("runAction"));
+    QVERIFY(run);
+    QTRY_VERIFY(!w.controller()->message().isEmpty());
+    QVERIFY(!run->isEnabled());
+    QVERIFY(w.controller()->state() != SimulationController::State::Ready);
   }
 };
 
