@@ -4,12 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rheo {
@@ -36,6 +38,14 @@ inline std::string quoteText(const std::string& text) {
   // Cutting may split a UTF-8 sequence: the replace handler turns a partial one into U+FFFD.
   return Json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', true, Json::error_handler_t::replace) +
          (cut ? "..." : "");
+}
+
+/// A key as a message names it: as written, or quoted and escaped when it holds a control character (a
+/// NUL would end the message where it is printed).
+inline std::string keyName(std::string_view key) {
+  const bool plain = std::none_of(key.begin(), key.end(),
+                                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  return plain ? std::string(key) : quoteText(std::string(key));
 }
 
 /// What a JSON value is, for "expected X, got Y". Containers are never dumped: they may be huge or deep.

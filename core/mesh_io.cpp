@@ -26,13 +26,15 @@ namespace {
 using json_text::describe;
 using json_text::element;
 using json_text::fail;
+using json_text::keyName;
 
 using Json = nlohmann::ordered_json;
 
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr std::size_t kMaxMeshNodes = 200000;
-constexpr int kMaxMeshNesting = 16;  // levels of arrays and objects
+constexpr double kMaxMeshCoordinate = 1e3;  // m, as the scenario's places (core/scenario.cpp)
+constexpr int kMaxMeshNesting = 16;         // levels of arrays and objects
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -86,7 +88,7 @@ Mesh parseMeshJson(const std::string& jsonText) {
         fail("", "nested deeper than " + std::to_string(kMaxMeshNesting) + " levels");
       if (event == nlohmann::json::parse_event_t::key && depth == 1) {
         std::string key = parsed.get<std::string>();
-        if (std::find(keys.begin(), keys.end(), key) != keys.end()) fail(key, "duplicate key");
+        if (std::find(keys.begin(), keys.end(), key) != keys.end()) fail(keyName(key), "duplicate key");
         keys.push_back(std::move(key));
       }
       return true;
@@ -100,7 +102,7 @@ Mesh parseMeshJson(const std::string& jsonText) {
     fail("", "expected a JSON object {\"nodes\", \"elements\", \"boundary\"}, got " + describe(doc));
   for (const auto& [key, value] : doc.items())
     if (key != "nodes" && key != "elements" && key != "boundary")
-      fail(key, "unknown key; a mesh file has only \"nodes\", \"elements\" and \"boundary\"");
+      fail(keyName(key), "unknown key; a mesh file has only \"nodes\", \"elements\" and \"boundary\"");
 
   Mesh mesh;
   const Json& nodes = requireArray(doc, "nodes");
@@ -109,8 +111,12 @@ Mesh parseMeshJson(const std::string& jsonText) {
     fail("nodes",
          std::to_string(nodes.size()) + " nodes; a mesh may have at most " + std::to_string(kMaxMeshNodes));
   mesh.nodes.reserve(nodes.size());
-  for (std::size_t k = 0; k < nodes.size(); ++k)
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
     mesh.nodes.push_back(readPoint(nodes[k], element("nodes", k)));
+    if (mesh.nodes.back().cwiseAbs().maxCoeff() > kMaxMeshCoordinate)
+      fail(element("nodes", k),
+           "must lie within 1000 m of the origin in x and y, as every place in a scenario");
+  }
   const std::size_t n = mesh.nodes.size();
 
   // Two nodes closer than this (relative to the mesh's size) would give an element without a

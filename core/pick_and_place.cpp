@@ -595,7 +595,8 @@ RunStatus PickAndPlaceEngine::advanceTo(double tRequested) {
   const double h = scenario_.gripper.macroStep;
   status_ = RunStatus::Running;
   stopRequested_ = false;
-  while (!stopRequested_ && t_ < end - 1e-9 * is.samplePeriod) {
+  const double last = end - 1e-6 * is.samplePeriod;  // a sample from here on is the run's last
+  while (!stopRequested_ && t_ < last) {
     double nextSample = static_cast<double>(sampleIndex_ + 1) * is.samplePeriod;
     // When the end is not a whole number of periods, the last sample is at the end, less than a period
     // after the one before.
@@ -609,12 +610,13 @@ RunStatus PickAndPlaceEngine::advanceTo(double tRequested) {
     }
     ++sampleIndex_;
     const double nextFrame = static_cast<double>(frameIndex_ + 1) * is.framePeriod;
-    const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod;
+    // The last sample is a frame too, so that a replay ends where the run did.
+    const bool frame = t_ >= nextFrame - 1e-9 * is.samplePeriod || t_ >= last;
     if (frame) ++frameIndex_;
     record(frame);
     if (stopAtSlip_ && stats_.slipped) break;
   }
-  status_ = t_ >= end - 1e-9 * is.samplePeriod ? RunStatus::Finished : RunStatus::Ready;
+  status_ = t_ >= last ? RunStatus::Finished : RunStatus::Ready;
   return status_;
 }
 

@@ -5,6 +5,7 @@
 // the finished struct against the documented limits. Keeping the limits in one place, on the
 // struct, keeps them in step with the format document.
 #include "core/scenario.h"
+#include "core/format_number.h"
 #include "core/json_messages.h"
 
 #include "core/mesh.h"
@@ -37,6 +38,7 @@ namespace {
 using json_text::describe;
 using json_text::element;
 using json_text::fail;
+using json_text::keyName;
 using json_text::quoteText;
 using json_text::readFileLimited;
 
@@ -68,14 +70,6 @@ constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 // Text for messages
 
 std::string numberText(double x) { return Json(x).dump(); }
-
-// A key as a path names it: as written, or quoted and escaped as JSON when it holds a control
-// character (a NUL would end the message where it is printed).
-std::string keyName(std::string_view key) {
-  const bool plain = std::none_of(key.begin(), key.end(),
-                                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
-  return plain ? std::string(key) : quoteText(std::string(key));
-}
 
 std::string child(const std::string& path, std::string_view key) {
   std::string out = path;
@@ -669,7 +663,7 @@ void validateShape(const ShapeSpec& spec, const std::string& path) {
     fail(child(path, "points_m"),
          std::to_string(spec.points.size()) + " points; at most " + std::to_string(kMaxShapePoints));
   for (std::size_t k = 0; k < spec.points.size(); ++k)
-    requireFinite(spec.points[k], element(child(path, "points_m"), k));
+    requireInScene(spec.points[k], element(child(path, "points_m"), k));
   requireInScene(spec.center, child(path, "center_m"));
   requireFinite(spec.rotation, child(path, "rotation_deg"));
   std::unique_ptr<ClosedCurve> curve;
@@ -710,8 +704,7 @@ long long validateMeshCounts(const MeshSpec& mesh) {
     require(mesh.ringNodes[r] >= 3, ringPath,
             "a ring needs at least 3 nodes, got " + std::to_string(mesh.ringNodes[r]));
     total += mesh.ringNodes[r];
-    require(total <= kMaxTotalNodes, child(path, "ring_nodes"),
-            "the mesh would have more than " + std::to_string(kMaxTotalNodes) + " nodes");
+    if (total > kMaxTotalNodes) fail(child(path, "ring_nodes"), "the mesh would have more than 200000 nodes");
   }
   return total;
 }
@@ -755,6 +748,8 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
     }
   }
   requirePositive(a.baseRadius, child(path, "base_radius_m"));
+  require(a.baseRadius <= kMaxCoordinate, child(path, "base_radius_m"),
+          "must be <= 1000 m, got " + numberText(a.baseRadius));
   if (!a.bases.empty()) {
     require(static_cast<int>(a.bases.size()) == a.count, child(path, "bases"),
             std::to_string(a.bases.size()) + " bases for " + std::to_string(a.count) + " actuators");
@@ -790,10 +785,12 @@ void validatePlanner(const PlannerOptions& p) {
           "must be in (0, 1e-2], got " + numberText(p.tolerance));
 }
 
-// What a run records per sample and per frame: the sizes the memory limits below are counted in.
+// What a run records, for the limits below: how long it runs (s; a pick and place ends with its operation)
+// and what each sample and frame holds.
 struct RecordSize {
+  double end = 0.0;
   long long nodes = 0, elements = 0;
-  int contacts = 0, fingers = 0;
+  int contacts = 0, arms = 0, fingers = 0;
 };
 
 void validateIntegrator(const IntegratorSpec& i, const RecordSize& size) {
@@ -807,27 +804,32 @@ void validateIntegrator(const IntegratorSpec& i, const RecordSize& size) {
   require(
       i.framePeriod >= i.samplePeriod, "integrator.frame_period_s",
       "must be >= sample_period_s = " + numberText(i.samplePeriod) + " s, got " + numberText(i.framePeriod));
-  const double samples = std::floor(i.tEnd / i.samplePeriod) + 2.0;
-  const double sampleBytes = static_cast<double>(sizeof(Sample)) +
+  // Each sample and frame in memory: the struct, its vectors' contents and about 16 bytes of heap per vector.
+  const auto gigabytes = [](double bytes) { return formatNumber(bytes * 1e-9, 2) + " GB"; };
+  const double samples = std::floor(size.end / i.samplePeriod) + 2.0;
+  const double sampleBytes = static_cast<double>(sizeof(Sample)) + 32.0 +
                              static_cast<double>(size.contacts) * sizeof(Eigen::Vector2d) +
                              static_cast<double>(size.fingers) * sizeof(FingerSample);
   require(samples * sampleBytes <= kMaxSampleBytes, "integrator.sample_period_s",
-          std::to_string(static_cast<long long>(samples)) + " samples of " + std::to_string(size.contacts) +
-              " contact forces would take more than 2 GB of memory; raise the period");
-  const double frameBytes = 8.0 * static_cast<double>(size.nodes) + 4.0 * static_cast<double>(size.elements);
-  require((i.tEnd / i.framePeriod + 1.0) * frameBytes <= kMaxFrameBytes, "integrator.frame_period_s",
-          "frames of " + std::to_string(size.nodes) + " nodes and " + std::to_string(size.elements) +
-              " elements every " + numberText(i.framePeriod) +
-              " s would take more than 4 GB of memory; raise the period");
+          std::to_string(static_cast<long long>(samples)) + " samples would take about " +
+              gigabytes(samples * sampleBytes) + " of memory, more than 2 GB; raise the period");
+  const double frames = std::floor(size.end / i.framePeriod) + 2.0;
+  const double frameBytes = static_cast<double>(sizeof(Frame)) + 64.0 +
+                            8.0 * static_cast<double>(size.nodes) + 4.0 * static_cast<double>(size.elements) +
+                            8.0 * size.arms + 8.0 * size.fingers;
+  require(frames * frameBytes <= kMaxFrameBytes, "integrator.frame_period_s",
+          "frames of " + std::to_string(size.nodes) + " nodes every " + numberText(i.framePeriod) +
+              " s would take about " + gigabytes(frames * frameBytes) +
+              " of memory, more than 4 GB; raise the period");
   require(i.relTol >= 1e-12 && i.relTol <= 1e-2, "integrator.rel_tol",
           "must be in [1e-12, 1e-2], got " + numberText(i.relTol));
   require(i.absTolPosition >= kMinAbsTol && i.absTolPosition <= 1e-3, "integrator.abs_tol_m",
           "must be in [1e-15, 1e-3] m, got " + numberText(i.absTolPosition));
   require(i.maxStep >= kMinMaxStep, "integrator.max_step_s",
           "must be >= 1e-6 s, got " + numberText(i.maxStep));
-  require(i.tEnd / i.maxStep <= kMaxLeastSteps, "integrator.max_step_s",
-          "t_end_s / max_step_s = " + std::to_string(static_cast<long long>(std::ceil(i.tEnd / i.maxStep))) +
-              " steps at least; at most 1e7 (raise max_step_s)");
+  require(size.end / i.maxStep <= kMaxLeastSteps, "integrator.max_step_s",
+          "the run takes " + std::to_string(static_cast<long long>(std::ceil(size.end / i.maxStep))) +
+              " steps at least (its length / max_step_s); at most 1e7 (raise max_step_s)");
 }
 
 void validateGripper(const GripperSpec& g) {
@@ -904,9 +906,18 @@ MeshCounts meshCounts(const MeshSpec& mesh) {
 }
 
 void validateIntegrator(const Scenario& s, const MeshCounts& mesh) {
-  const bool pickAndPlace = s.type == ScenarioType::PickAndPlace;
+  if (s.type == ScenarioType::PickAndPlace) {
+    // The run ends with the operation; the fingers are recorded, and the dough steps at most a macro step.
+    const double end = std::min(s.integrator.tEnd, s.gripper.duration);
+    validateIntegrator(s.integrator, {end, mesh.nodes, mesh.elements, 3, 0, 3});
+    require(end / s.gripper.macroStep <= kMaxLeastSteps, "gripper.macro_step_s",
+            "the operation takes " +
+                std::to_string(static_cast<long long>(std::ceil(end / s.gripper.macroStep))) +
+                " macro steps; at most 1e7 (raise macro_step_s or shorten the run)");
+    return;
+  }
   validateIntegrator(s.integrator,
-                     {mesh.nodes, mesh.elements, pickAndPlace ? 3 : s.actuators.count, pickAndPlace ? 3 : 0});
+                     {s.integrator.tEnd, mesh.nodes, mesh.elements, s.actuators.count, s.actuators.count, 0});
 }
 
 // Every value check after the object's shape and mesh, in the order of the document.
@@ -1011,9 +1022,12 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
   return s;
 }
 
-void checkScenario(const Scenario& scenario) {
+void checkScenario(const Scenario& scenario, const Mesh* mesh) {
   validateShape(scenario.initialShape, "object.shape");
-  validateBeyondTheObject(scenario, meshCounts(scenario.mesh));
+  validateBeyondTheObject(scenario,
+                          mesh ? MeshCounts{static_cast<int>(mesh->boundary.size()), mesh->nodeCount(),
+                                            static_cast<long long>(mesh->elements.size())}
+                               : meshCounts(scenario.mesh));
 }
 
 void setEndTime(Scenario& scenario, double tEnd) {

@@ -17,6 +17,8 @@ namespace rheo {
 
 inline constexpr int kScenarioFormatVersion = 1;
 
+struct Mesh;
+
 enum class ScenarioType { Shaping, PickAndPlace };
 
 /// How the object's mass points are laid out inside its initial shape.
@@ -151,8 +153,9 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir =
 /// Reads and parses a scenario file. Throws ScenarioError (field "file" when it cannot be read).
 Scenario loadScenario(const std::string& path);
 /// Checks a scenario's values against the documented limits, as reading a file does: for scenarios
-/// edited in memory (the GUI), which must stay savable and runnable. Throws ScenarioError naming the field.
-void checkScenario(const Scenario& scenario);
+/// edited in memory (the GUI), which must stay savable and runnable. mesh: the scenario's mesh when the
+/// caller has it (a mesh file is not read again). Throws ScenarioError naming the field.
+void checkScenario(const Scenario& scenario, const Mesh* mesh = nullptr);
 /// Replaces the end time (s), as rheoshape-cli's --t-end does, and checks the integrator's fields again:
 /// the limits on samples, frames and steps depend on it. Throws ScenarioError naming the field.
 void setEndTime(Scenario& scenario, double tEnd);

@@ -744,8 +744,8 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
       requireShapeParameterPositive("a", spec.a);
       requireShapeParameterPositive("b", spec.b);
       requireShapeParameterPositive("exponent", spec.exponent);
-      // Beyond these the shape is a cross or a rectangle to rounding, and Gamma(1 + 2/n) overflows
-      // below 0.006.
+      // Beyond these the shape is a cross or a rectangle to rounding; below n = 0.0117 Gamma(1 + 2/n)
+      // overflows.
       if (!(spec.exponent >= kMinSuperellipseExponent && spec.exponent <= kMaxSuperellipseExponent))
         reject("exponent", "must be in [0.1, 100], got " + formatNumber(spec.exponent));
       break;

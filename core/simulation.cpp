@@ -293,7 +293,8 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
   const double tEnd = std::min(tRequested, is.tEnd);
   status_ = RunStatus::Running;
   stopRequested = false;
-  while (!stopRequested && t_ < is.tEnd - 1e-9 * is.samplePeriod) {
+  const double last = is.tEnd - 1e-6 * is.samplePeriod;  // a sample from here on is the run's last
+  while (!stopRequested && t_ < last) {
     double tSample = static_cast<double>(sampleIndex + 1) * is.samplePeriod;
     // When t_end is not a whole number of periods, the last sample is at t_end, less than a period
     // after the one before.
@@ -322,7 +323,8 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
     ++sampleIndex;
     t_ = tSample;
     const double nextFrame = static_cast<double>(frameIndex + 1) * is.framePeriod;
-    const bool frame = recordFrames && t_ >= nextFrame - 1e-9 * is.samplePeriod;
+    // The last sample is a frame too, so that a replay ends where the run did.
+    const bool frame = recordFrames && (t_ >= nextFrame - 1e-9 * is.samplePeriod || t_ >= last);
     if (frame) ++frameIndex;
     if (!queueSample(t_, frame)) {
       status_ = RunStatus::Diverged;
@@ -330,7 +332,7 @@ RunStatus ShapingEngine::advanceSteps(double tRequested) {
       return status_;
     }
   }
-  if (t_ >= is.tEnd - 1e-9 * is.samplePeriod)
+  if (t_ >= last)
     status_ = RunStatus::Finished;
   else
     status_ = RunStatus::Ready;

@@ -11,8 +11,12 @@ PlanPreview buildPlanPreview(const Scenario& scenario) {
   preview.initialArea = areaOf(scenario.initialShape);
   preview.desiredArea = areaOf(scenario.target);
   try {
-    checkScenario(scenario);  // an edited value out of the file's limits would not save, or not run
+    // An edited value out of the file's limits would not save, or not run: checked before the setup
+    // (absurd sizes stop here), or after it with the mesh it read when the mesh is a file (read once).
+    const bool meshFile = !scenario.mesh.file.empty();
+    if (!meshFile) checkScenario(scenario);
     auto simulation = std::make_shared<const Simulation>(scenario, SetupMode::Preview);
+    if (meshFile) checkScenario(scenario, &simulation->mesh());
     preview.mesh = simulation->mesh();
     preview.contacts = simulation->contacts();
     preview.rest = simulation->snapshot();
@@ -28,7 +32,8 @@ PlanPreview buildPlanPreview(const Scenario& scenario) {
   }
   // Keep what can still be drawn: the mesh of the initial shape, if that part is sound.
   try {
-    preview.mesh = generateMesh(*makeCurve(scenario.initialShape), scenario.mesh);
+    preview.mesh = scenario.mesh.file.empty() ? generateMesh(*makeCurve(scenario.initialShape), scenario.mesh)
+                                              : loadMeshFile(scenario.mesh.file);
     preview.rest.nodes = preview.mesh.nodes;
   } catch (const std::exception&) {
     preview.mesh = Mesh{};

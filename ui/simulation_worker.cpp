@@ -126,9 +126,12 @@ void SimulationWorker::shutdown() {
 double SimulationWorker::samplePeriod() const { return simulation_->scenario().integrator.samplePeriod; }
 
 bool SimulationWorker::reached() const {
-  // advanceTo stops on the sample grid, so `until` is reached when the next sample lies beyond it.
+  // advanceTo stops on the sample grid and at the end time (a period or less after the grid's last
+  // sample), so `until` is reached when the next sample lies beyond it.
   const double h = samplePeriod();
-  return simulation_->time() + h > until_ + 1e-9 * h;
+  const double t = simulation_->time();
+  const double end = endTime();
+  return t >= end - 1e-6 * h || std::min(t + h, end) > until_ + 1e-9 * h;
 }
 
 double SimulationWorker::nextSliceEnd() const {

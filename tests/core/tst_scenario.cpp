@@ -525,10 +525,10 @@ private slots:
     row("too many least steps",
         doc(R"("integrator": {"t_end_s": 1e5, "sample_period_s": 100, "frame_period_s": 100,
                                           "max_step_s": 1e-3})"),
-        "integrator.max_step_s", "= 100000000 steps at least; at most 1e7");
+        "integrator.max_step_s", "the run takes 100000000 steps at least");
     // 1e7 samples pass the count, but with 36 contact forces each they would take 6.9 GB.
     row("samples too large for memory", doc(R"("integrator": {"t_end_s": 1e5})"),
-        "integrator.sample_period_s", "36 contact forces would take more than 2 GB");
+        "integrator.sample_period_s", "10000002 samples would take about 7.");
     // Places.
     row("far centre", doc(R"("target": {"center_m": [2000, 0]})"), "target.center_m",
         "within 1000 m of the origin");
@@ -540,6 +540,11 @@ private slots:
         "within 1000 m of the origin");
     row("far wall", doc(R"("gripper": {"walls_m": [[[-1e9, 0.1], [0.2, 0.2]]]})"), "gripper.walls_m[0]",
         "within 1000 m of the origin");
+    row("far base radius", doc(R"("actuators": {"base_radius_m": 5000})"), "actuators.base_radius_m",
+        "must be <= 1000 m");
+    row("far polygon point",
+        doc(R"("target": {"kind": "polygon", "points_m": [[0, 0], [0.1, 0], [5000, 0.1]]})"),
+        "target.points_m[2]", "within 1000 m of the origin");
     row("centre of mass off the link", doc(R"("actuators": {"arm": {"lc1_m": 1e300}})"),
         "actuators.arm.lc1_m", "must lie on the link, in [0, l1_m = 0.06 m]");
     row("negative centre of mass", doc(R"("actuators": {"arm": {"lc2_m": -0.01}})"), "actuators.arm.lc2_m",
@@ -627,6 +632,30 @@ private slots:
         }(),
         "target.points_m", "at most 10000");
   }
+  // rheoshape-cli --t-end: the limits are checked again, over the run's own length (a pick and place ends
+  // with its operation).
+  void aNewEndTimeIsCheckedLikeTheFile() {
+    Scenario shaping = parseScenario(doc(R"("integrator": {"t_end_s": 0.1, "sample_period_s": 1e-5})"));
+    try {
+      setEndTime(shaping, 1e5);
+      QFAIL("accepted 1e10 samples");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(QString::fromStdString(e.field()), QString("integrator.sample_period_s"));
+    }
+    Scenario pickAndPlace =
+        loadScenario(std::string(RHEOSHAPE_SOURCE_DIR "/resources/scenarios/paper-set2-shape-off.json"));
+    setEndTime(pickAndPlace, 1e5);  // the operation still lasts 10 s
+    QCOMPARE(pickAndPlace.integrator.tEnd, 1e5);
+    pickAndPlace.gripper.duration = 1e5;  // 1e8 macro steps of 1 ms (and samples few enough)
+    pickAndPlace.integrator.samplePeriod = pickAndPlace.integrator.framePeriod = 1.0;
+    try {
+      setEndTime(pickAndPlace, 1e5);
+      QFAIL("accepted 1e8 macro steps");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(QString::fromStdString(e.field()), QString("gripper.macro_step_s"));
+    }
+  }
+
   void badScenarioNamesTheField() {
     QFETCH(QByteArray, json);
     QFETCH(QString, field);

@@ -199,6 +199,40 @@ private slots:
     }
   }
 
+  // An end time between two samples: in the GUI's 1/60 s slices the run ends with a sample at t_end, which
+  // is a frame too (the replay ends where the run did); it is finished, and not a sample more. An end a
+  // hair past a grid point ends on that point.
+  void anEndBetweenSamplesIsTheLastSampleAndFrame_data() {
+    QTest::addColumn<double>("tEnd");
+    QTest::addColumn<QList<double>>("samples");
+    QTest::addColumn<QList<double>>("frames");
+    QTest::newRow("0.025 s") << 0.025 << QList<double>{0.0, 0.01, 0.02, 0.025} << QList<double>{0.0, 0.025};
+    QTest::newRow("0.12 s") << 0.12 << QList<double>{0.0,  0.01, 0.02, 0.03, 0.04, 0.05, 0.06,
+                                                     0.07, 0.08, 0.09, 0.1,  0.11, 0.12}
+                            << QList<double>{0.0, 0.05, 0.1, 0.12};
+    QTest::newRow("a hair past 0.02 s")
+        << 0.02 + 3e-11 << QList<double>{0.0, 0.01, 0.02} << QList<double>{0.0, 0.02};
+  }
+  void anEndBetweenSamplesIsTheLastSampleAndFrame() {
+    QFETCH(double, tEnd);
+    QFETCH(QList<double>, samples);
+    QFETCH(QList<double>, frames);
+    Scenario scenario = bundled("paper-set1-ellipse-n36.json");
+    scenario.integrator.tEnd = tEnd;
+    Simulation sim(scenario, SetupMode::Run);
+    for (double t = 1.0 / 60.0; status(sim.advanceTo(t)) == QString("ready"); t += 1.0 / 60.0)
+      QVERIFY(t < 1.0);
+    QCOMPARE(status(sim.advanceTo(1.0)), QString("ok"));  // finished
+    const Recording& r = sim.recording();
+    QCOMPARE(r.samples.size(), size_t(samples.size()));
+    for (qsizetype k = 0; k < samples.size(); ++k)
+      QVERIFY2(std::abs(r.samples[size_t(k)].t - samples[k]) < 1e-12, qPrintable(QString::number(k)));
+    QCOMPARE(r.frames.size(), size_t(frames.size()));
+    for (qsizetype k = 0; k < frames.size(); ++k)
+      QVERIFY2(std::abs(r.frames[size_t(k)].t - frames[k]) < 1e-12, qPrintable(QString::number(k)));
+    QCOMPARE(sim.time(), r.samples.back().t);
+  }
+
   void batchRunRecordsTheSamplesOfARunAndNoFrames() {
     // The command-line runner's mode: the same steps and, bit for bit, the same samples, without frames.
     const Scenario scenario = bundled("paper-set1-ellipse-n12.json");

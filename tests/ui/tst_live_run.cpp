@@ -133,6 +133,30 @@ private slots:
     QVERIFY(w.plots()->rmsPlot()->archivedTraceNames().first().contains(QStringLiteral("36 act.")));
   }
 
+  // An end time between two samples: the run goes on to it, finishes, and plots its last sample there
+  // (the window used to stop a sample short, paused, with Run doing nothing).
+  void anEndBetweenTwoSamplesIsReached() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTabBar* bar = w.editorTabs()->tabBar();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
+    auto* tEnd = w.findChild<QDoubleSpinBox*>(QStringLiteral("tEnd"));
+    QVERIFY(tEnd);
+    tEnd->setFocus();
+    tEnd->selectAll();
+    QTest::keyClicks(tEnd, QStringLiteral("0.015"));
+    QTest::keyClick(tEnd, Qt::Key_Return);
+    QCOMPARE(w.document()->scenario().integrator.tEnd, 0.015);
+    SimulationController* controller = w.controller();
+    QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
+    QTest::keyClick(&w, Qt::Key_F5);  // Run
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Finished, 60000);
+    const QVector<QPointF> data = w.plots()->rmsPlot()->traceData(QStringLiteral("rms"));
+    QCOMPARE(data.size(), qsizetype(3));  // 0, 0.01 and 0.015 s
+    QCOMPARE(data.last().x(), 0.015);
+  }
+
   // A value the file format refuses (a largest step of 1 ns: at least 6e10 steps for 60 s) is refused
   // in the window too, naming the field, and the run cannot start: before, the engine took it and ran
   // for hours.
