@@ -19,6 +19,7 @@
 #include "ui/shape_presets.h"
 #include "ui/simulation_controller.h"
 #include "ui/time_series_plot.h"
+#include "ui/wheel_guard.h"
 
 #include <QAction>
 #include <QApplication>
@@ -113,6 +114,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildActions();
   buildMenus();
   wire();
+  guardWheel(this);  // every panel's fields exist by now
   onScenarioChanged();
   updateTitle();
   // 1600 x 1000, or 90 % of a smaller screen's free area (a 1366 x 768 laptop); restoreSettings() then

@@ -428,7 +428,8 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
     QFont bold = painter.font();
     bold.setBold(true);
     painter.setFont(bold);
-    const QRectF box(viewport.left() + 12.0, viewport.bottom() - 80.0, viewport.width() - 24.0, 50.0);
+    // Above the scale bar and its label (which reach 40 px up from the bottom).
+    const QRectF box(viewport.left() + 12.0, viewport.bottom() - 104.0, viewport.width() - 24.0, 60.0);
     painter.setPen(QColor(180, 0, 0));
     painter.drawText(box, Qt::AlignRight | Qt::AlignBottom | Qt::TextWordWrap, content.error);
   }

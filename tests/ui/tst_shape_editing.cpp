@@ -12,9 +12,12 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QTabBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
+#include <QWheelEvent>
 #include <QtTest>
 
 using namespace rheo;
@@ -193,6 +196,38 @@ private slots:
     const ShapeSpec kept = doc->scenario().target;
     QVERIFY(editor->importCsv(bad).contains(QStringLiteral("line 3")));
     QCOMPARE(doc->scenario().target.points, kept.points);
+  }
+
+  // The wheel over a field it has not been clicked into scrolls the panel and leaves the field alone (a
+  // scroll down the Parameters tab used to set the velocity gain to 0); a field with the focus takes it.
+  void theWheelScrollsThePanelPastItsFields() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QTabBar* bar = w.editorTabs()->tabBar();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
+    auto* kd = w.findChild<QDoubleSpinBox*>(QStringLiteral("kd"));
+    QVERIFY(kd);
+    QScrollArea* scroll = nullptr;
+    for (QWidget* p = kd->parentWidget(); p && !scroll; p = p->parentWidget())
+      scroll = qobject_cast<QScrollArea*>(p);
+    QVERIFY(scroll);
+    QVERIFY(scroll->verticalScrollBar()->maximum() > 0);
+    const double gain = w.document()->scenario().controller.kd;
+    const auto wheelDown = [kd] {
+      QWheelEvent down(QPointF(5, 5), kd->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, -120), Qt::NoButton,
+                       Qt::NoModifier, Qt::NoScrollPhase, false);
+      QApplication::sendEvent(kd, &down);
+    };
+    QVERIFY(!kd->hasFocus());
+    wheelDown();
+    QVERIFY(scroll->verticalScrollBar()->value() > 0);
+    QCOMPARE(kd->value(), gain);
+    QCOMPARE(w.document()->scenario().controller.kd, gain);
+    kd->setFocus();
+    QTRY_VERIFY(kd->hasFocus());
+    wheelDown();
+    QVERIFY(kd->value() < gain);
   }
 };
 
