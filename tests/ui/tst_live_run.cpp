@@ -22,6 +22,22 @@
 using namespace rheo;
 using namespace rheo::ui;
 
+namespace {
+
+// Types text into the Parameters tab's field `name` and presses Return, as a user does.
+void typeParameter(MainWindow& w, const QString& name, const QString& text) {
+  QTabBar* bar = w.editorTabs()->tabBar();
+  QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
+  auto* box = w.findChild<QDoubleSpinBox*>(name);
+  QVERIFY2(box, qPrintable(name));
+  box->setFocus();
+  box->selectAll();
+  QTest::keyClicks(box, text);
+  QTest::keyClick(box, Qt::Key_Return);
+}
+
+}  // namespace
+
 class LiveRunTest : public QObject {
   Q_OBJECT
 
@@ -40,14 +56,7 @@ private slots:
     SimulationController* controller = w.controller();
 
     // End time 2 s, typed into the Parameters tab.
-    QTabBar* bar = w.editorTabs()->tabBar();
-    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
-    auto* tEnd = w.findChild<QDoubleSpinBox*>(QStringLiteral("tEnd"));
-    QVERIFY(tEnd);
-    tEnd->setFocus();
-    tEnd->selectAll();
-    QTest::keyClicks(tEnd, QStringLiteral("2"));
-    QTest::keyClick(tEnd, Qt::Key_Return);
+    typeParameter(w, QStringLiteral("tEnd"), QStringLiteral("2"));
     QCOMPARE(doc->scenario().integrator.tEnd, 2.0);
     QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
 
@@ -139,14 +148,7 @@ private slots:
     MainWindow w;
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QTabBar* bar = w.editorTabs()->tabBar();
-    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
-    auto* tEnd = w.findChild<QDoubleSpinBox*>(QStringLiteral("tEnd"));
-    QVERIFY(tEnd);
-    tEnd->setFocus();
-    tEnd->selectAll();
-    QTest::keyClicks(tEnd, QStringLiteral("0.015"));
-    QTest::keyClick(tEnd, Qt::Key_Return);
+    typeParameter(w, QStringLiteral("tEnd"), QStringLiteral("0.015"));
     QCOMPARE(w.document()->scenario().integrator.tEnd, 0.015);
     SimulationController* controller = w.controller();
     QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
@@ -164,14 +166,7 @@ private slots:
     MainWindow w;
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QTabBar* bar = w.editorTabs()->tabBar();
-    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
-    auto* maxStep = w.findChild<QDoubleSpinBox*>(QStringLiteral("maxStep"));
-    QVERIFY(maxStep);
-    maxStep->setFocus();
-    maxStep->selectAll();
-    QTest::keyClicks(maxStep, QStringLiteral("1e-9"));
-    QTest::keyClick(maxStep, Qt::Key_Return);
+    typeParameter(w, QStringLiteral("maxStep"), QStringLiteral("1e-9"));
     QCOMPARE(w.document()->scenario().integrator.maxStep, 1e-9);
     auto* status = w.findChild<QLabel*>(QStringLiteral("previewStatus"));
     QVERIFY(status);
