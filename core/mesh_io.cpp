@@ -32,9 +32,7 @@ using Json = nlohmann::ordered_json;
 
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
-constexpr std::size_t kMaxMeshNodes = 200000;
-constexpr double kMaxMeshCoordinate = 1e3;  // m, as the scenario's places (core/scenario.cpp)
-constexpr int kMaxMeshNesting = 16;         // levels of arrays and objects
+constexpr int kMaxMeshNesting = 16;  // levels of arrays and objects
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -107,13 +105,13 @@ Mesh parseMeshJson(const std::string& jsonText) {
   Mesh mesh;
   const Json& nodes = requireArray(doc, "nodes");
   if (nodes.size() < 3) fail("nodes", "a mesh needs at least 3 nodes, got " + std::to_string(nodes.size()));
-  if (nodes.size() > kMaxMeshNodes)
+  if (nodes.size() > static_cast<std::size_t>(kMaxMeshNodes))
     fail("nodes",
          std::to_string(nodes.size()) + " nodes; a mesh may have at most " + std::to_string(kMaxMeshNodes));
   mesh.nodes.reserve(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     mesh.nodes.push_back(readPoint(nodes[k], element("nodes", k)));
-    if (mesh.nodes.back().cwiseAbs().maxCoeff() > kMaxMeshCoordinate)
+    if (mesh.nodes.back().cwiseAbs().maxCoeff() > kMaxSceneCoordinate)
       fail(element("nodes", k),
            "must lie within 1000 m of the origin in x and y, as every place in a scenario");
   }

@@ -52,7 +52,6 @@ constexpr const char* kFormatName = "rheoshape-scenario";
 // Documented limits (docs/scenario-format.md, "Limits").
 constexpr int kMinBoundaryNodes = 3;
 constexpr int kMaxBoundaryNodes = 20000;
-constexpr long long kMaxTotalNodes = 200000;
 constexpr std::size_t kMaxShapePoints = 10000;
 constexpr double kMaxEndTime = 1e5;        // s
 constexpr double kMinSamplePeriod = 1e-5;  // s
@@ -62,7 +61,6 @@ constexpr double kMaxFrameBytes = 4e9;     // the frames in memory
 constexpr double kMinMaxStep = 1e-6;       // s
 constexpr double kMaxLeastSteps = 1e7;     // t_end / max_step
 constexpr double kMinAbsTol = 1e-15;       // m, a few times the rounding of a position 1 m out
-constexpr double kMaxCoordinate = 1e3;     // m, |x| and |y| of any place in a scene
 constexpr int kMaxSeedSamples = 100000;
 constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 
@@ -653,7 +651,7 @@ void requireFinite(const Vec2& p, const std::string& path) {
 // far enough out (1e155 m) the gripper's path length overflows and the hand becomes NaN.
 void requireInScene(const Vec2& p, const std::string& path) {
   requireFinite(p, path);
-  require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate, path,
+  require(p.cwiseAbs().maxCoeff() <= kMaxSceneCoordinate, path,
           "must lie within 1000 m of the origin in x and y, got [" + numberText(p.x()) + ", " +
               numberText(p.y()) + "]");
 }
@@ -704,7 +702,9 @@ long long validateMeshCounts(const MeshSpec& mesh) {
     require(mesh.ringNodes[r] >= 3, ringPath,
             "a ring needs at least 3 nodes, got " + std::to_string(mesh.ringNodes[r]));
     total += mesh.ringNodes[r];
-    if (total > kMaxTotalNodes) fail(child(path, "ring_nodes"), "the mesh would have more than 200000 nodes");
+    if (total > kMaxMeshNodes)
+      fail(child(path, "ring_nodes"),
+           "the mesh would have more than " + std::to_string(kMaxMeshNodes) + " nodes");
   }
   return total;
 }
@@ -748,7 +748,7 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
     }
   }
   requirePositive(a.baseRadius, child(path, "base_radius_m"));
-  require(a.baseRadius <= kMaxCoordinate, child(path, "base_radius_m"),
+  require(a.baseRadius <= kMaxSceneCoordinate, child(path, "base_radius_m"),
           "must be <= 1000 m, got " + numberText(a.baseRadius));
   if (!a.bases.empty()) {
     require(static_cast<int>(a.bases.size()) == a.count, child(path, "bases"),
@@ -885,12 +885,15 @@ struct MeshCounts {
   long long nodes = 0, elements = 0;
 };
 
+MeshCounts countsOf(const Mesh& mesh) {
+  return {static_cast<int>(mesh.boundary.size()), mesh.nodeCount(),
+          static_cast<long long>(mesh.elements.size())};
+}
+
 // Loads the mesh file to check it and to learn its counts.
 MeshCounts checkMeshFile(const std::string& resolved) {
   try {
-    const Mesh mesh = loadMeshFile(resolved);
-    return {static_cast<int>(mesh.boundary.size()), mesh.nodeCount(),
-            static_cast<long long>(mesh.elements.size())};
+    return countsOf(loadMeshFile(resolved));
   } catch (const ScenarioError& e) {
     if (e.field() == "file") fail("object.mesh.file", messageOf(e));
     fail("object.mesh.file", "in " + resolved + ": " + e.what());
@@ -1024,10 +1027,7 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
 
 void checkScenario(const Scenario& scenario, const Mesh* mesh) {
   validateShape(scenario.initialShape, "object.shape");
-  validateBeyondTheObject(scenario,
-                          mesh ? MeshCounts{static_cast<int>(mesh->boundary.size()), mesh->nodeCount(),
-                                            static_cast<long long>(mesh->elements.size())}
-                               : meshCounts(scenario.mesh));
+  validateBeyondTheObject(scenario, mesh ? countsOf(*mesh) : meshCounts(scenario.mesh));
 }
 
 void setEndTime(Scenario& scenario, double tEnd) {

@@ -348,6 +348,14 @@ Simulation::Simulation(const Scenario& scenario, SetupMode mode, const EngineChe
     : engine_(scenario.type == ScenarioType::PickAndPlace ? makePickAndPlaceEngine(scenario, mode, checks)
                                                           : makeShapingEngine(scenario, mode, checks)) {}
 Simulation::Simulation(std::unique_ptr<Engine> engine) : engine_(std::move(engine)) {}
+
+std::shared_ptr<Simulation> makeCheckedSimulation(const Scenario& scenario, SetupMode mode) {
+  const bool meshFile = !scenario.mesh.file.empty();
+  if (!meshFile) checkScenario(scenario);
+  auto simulation = std::make_shared<Simulation>(scenario, mode);
+  if (meshFile) checkScenario(scenario, &simulation->mesh());
+  return simulation;
+}
 Simulation::~Simulation() = default;
 const Scenario& Simulation::scenario() const { return engine_->scenario(); }
 const Mesh& Simulation::mesh() const { return engine_->mesh(); }

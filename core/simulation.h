@@ -142,4 +142,9 @@ private:
   std::unique_ptr<Engine> engine_;
 };
 
+/// A Simulation of a scenario edited in memory (the GUI), checked against the file format's limits
+/// (checkScenario): before the setup, so that absurd sizes stop there, or, when the mesh is a file, after
+/// it with the mesh the setup read, so that the file is read once. Throws ScenarioError.
+std::shared_ptr<Simulation> makeCheckedSimulation(const Scenario& scenario, SetupMode mode = SetupMode::Run);
+
 }  // namespace rheo

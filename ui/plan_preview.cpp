@@ -11,12 +11,8 @@ PlanPreview buildPlanPreview(const Scenario& scenario) {
   preview.initialArea = areaOf(scenario.initialShape);
   preview.desiredArea = areaOf(scenario.target);
   try {
-    // An edited value out of the file's limits would not save, or not run: checked before the setup
-    // (absurd sizes stop here), or after it with the mesh it read when the mesh is a file (read once).
-    const bool meshFile = !scenario.mesh.file.empty();
-    if (!meshFile) checkScenario(scenario);
-    auto simulation = std::make_shared<const Simulation>(scenario, SetupMode::Preview);
-    if (meshFile) checkScenario(scenario, &simulation->mesh());
+    // An edited value out of the file's limits would not save, or not run.
+    std::shared_ptr<const Simulation> simulation = makeCheckedSimulation(scenario, SetupMode::Preview);
     preview.mesh = simulation->mesh();
     preview.contacts = simulation->contacts();
     preview.rest = simulation->snapshot();

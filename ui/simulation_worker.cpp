@@ -38,8 +38,7 @@ void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint6
   std::shared_ptr<Simulation> built;
   QString error;
   try {
-    checkScenario(scenario);
-    built = std::make_shared<Simulation>(scenario);
+    built = makeCheckedSimulation(scenario);
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
