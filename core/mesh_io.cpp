@@ -1,7 +1,8 @@
 // Mesh files: {"nodes": [[x, y], ...], "elements": [[i, j], ...], "boundary": [i, ...]}, metres,
 // boundary counter-clockwise (docs/scenario-format.md, "Mesh files"). A mesh read here is checked
 // for everything the simulation relies on without re-checking: indices in range, every element
-// once and of non-zero length, every node in some element, a simple counter-clockwise boundary.
+// once and of non-zero length, every node in some element, a simple counter-clockwise boundary that
+// encloses every node.
 #include "core/json_messages.h"
 #include "core/mesh.h"
 
@@ -27,6 +28,53 @@ using json_text::describe;
 using json_text::element;
 using json_text::fail;
 using json_text::keyName;
+
+// The first node of `nodes` outside the closed polygon `outline` and farther than `onEdge` from it, or
+// nodes.size(). Nodes with isVertex[k] are the outline's own. Ray casting along +x, each node against only
+// the edges that span its height, found through horizontal slabs (a 200 000-node mesh with a 20 000-node
+// boundary would otherwise test 4e9 pairs).
+std::size_t firstNodeOutside(const std::vector<Vec2>& nodes, const std::vector<char>& isVertex,
+                             const std::vector<Vec2>& outline, double onEdge) {
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : outline) box.extend(p);
+  const std::size_t edges = outline.size();
+  const std::size_t slabs = edges;
+  const double bottom = box.min().y() - onEdge;
+  const double slabHeight = (box.sizes().y() + 2.0 * onEdge) / static_cast<double>(slabs);
+  const auto slabOf = [&](double y) {
+    const double s = std::floor((y - bottom) / slabHeight);
+    return static_cast<std::size_t>(std::clamp(s, 0.0, static_cast<double>(slabs - 1)));
+  };
+  std::vector<std::vector<std::size_t>> edgesInSlab(slabs);
+  for (std::size_t e = 0; e < edges; ++e) {
+    const Vec2& a = outline[e];
+    const Vec2& b = outline[(e + 1) % edges];
+    for (std::size_t s = slabOf(std::min(a.y(), b.y()) - onEdge);
+         s <= slabOf(std::max(a.y(), b.y()) + onEdge); ++s)
+      edgesInSlab[s].push_back(e);
+  }
+  const Eigen::AlignedBox2d reach(box.min() - Vec2::Constant(onEdge), box.max() + Vec2::Constant(onEdge));
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (isVertex[k]) continue;
+    const Vec2& p = nodes[k];
+    if (!reach.contains(p)) return k;
+    bool inside = false;
+    for (const std::size_t e : edgesInSlab[slabOf(p.y())]) {
+      const Vec2& a = outline[e];
+      const Vec2& b = outline[(e + 1) % edges];
+      const Vec2 ab = b - a;
+      const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      if ((a + t * ab - p).norm() <= onEdge) {
+        inside = true;  // on the boundary
+        break;
+      }
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / ab.y() * ab.x())
+        inside = !inside;
+    }
+    if (!inside) return k;
+  }
+  return nodes.size();
+}
 
 using Json = nlohmann::ordered_json;
 
@@ -193,6 +241,12 @@ Mesh parseMeshJson(const std::string& jsonText) {
   if (area < 0.0)
     fail("boundary", "the boundary runs clockwise (area " + Json(area).dump() +
                          " m^2); list its nodes counter-clockwise");
+  std::vector<char> onBoundary(n, 0);
+  for (const int node : mesh.boundary) onBoundary[static_cast<std::size_t>(node)] = 1;
+  const std::size_t outside = firstNodeOutside(mesh.nodes, onBoundary, outline, coincident);
+  if (outside < n)
+    fail(element("nodes", outside),
+         "lies outside the boundary; \"boundary\" must be the mesh's outer ring, counter-clockwise");
   return mesh;
 }
 

@@ -204,8 +204,16 @@ void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::stri
   writeFileAtomically((d / "forces.csv").string(), streamed(&forcesCsv));
   writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
-  if (sim.scenario().type == ScenarioType::PickAndPlace)
-    writeFileAtomically((d / "grasp.csv").string(), streamed(&graspCsv));
+  const std::filesystem::path grasp = d / "grasp.csv";
+  if (sim.scenario().type == ScenarioType::PickAndPlace) {
+    writeFileAtomically(grasp.string(), streamed(&graspCsv));
+  } else {
+    // A shaping run has no grasp: one left by an earlier pick and place in this folder would sit beside
+    // this run's summary as if it were its own.
+    std::filesystem::remove(grasp, ec);
+    if (ec)
+      throw std::runtime_error("cannot remove the earlier run's " + grasp.string() + ": " + ec.message());
+  }
 }
 
 }  // namespace rheo

@@ -1,6 +1,7 @@
 #pragma once
 // The result files a run writes (the CLI's and the GUI's export share them): timeseries.csv,
-// forces.csv, shapes.csv and summary.json. Every write is atomic.
+// forces.csv, shapes.csv and summary.json, and grasp.csv for a pick and place (a shaping run removes an
+// earlier run's). Every write is atomic.
 #include "core/scenario.h"
 #include "core/simulation.h"
 

@@ -64,6 +64,20 @@ private slots:
     QCOMPARE(std::count(grasp.begin(), grasp.end(), '\n'), rows + 1);
     QVERIFY(grasp.back() == '\n');
   }
+
+  void aShapingRunInAPickAndPlaceFolderLeavesNoGraspFile() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    Simulation pickAndPlace(bundled("paper-set2-shape-on.json"));
+    pickAndPlace.advanceTo(0.1);
+    writeRunOutputs(pickAndPlace, RunInfo{}, dir.path().toStdString());
+    QVERIFY(QFile::exists(dir.filePath("grasp.csv")));
+    Simulation shaping(bundled("paper-set1-ellipse-n12.json"));
+    QVERIFY(shaping.advanceTo(0.1) == RunStatus::Ready);
+    writeRunOutputs(shaping, RunInfo{}, dir.path().toStdString());
+    QVERIFY2(!QFile::exists(dir.filePath("grasp.csv")), "the pick and place's grasp.csv is not this run's");
+    QCOMPARE(readAll(dir.filePath("summary.json")), summaryJson(shaping, RunInfo{}));
+  }
 };
 
 QTEST_APPLESS_MAIN(TestOutput)

@@ -959,6 +959,18 @@ private slots:
     }
   }
 
+  void nodesInsideAConcaveBoundaryOrOnItLoad() {
+    // The L of badMeshNamesTheField's "node in a notch", its corner node 8 moved inside, with node 9 on the
+    // boundary edge 2-3 (not a boundary node) and node 10 level with the concave corner 4.
+    const Mesh mesh = parseMeshJson(
+        R"({"nodes": [[0, 0], [0.1, 0], [0.2, 0], [0.2, 0.1], [0.1, 0.1], [0.1, 0.2], [0, 0.2], [0, 0.1],
+                      [0.05, 0.15], [0.2, 0.05], [0.05, 0.1]],
+            "elements": [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [6, 7], [7, 0], [1, 4], [4, 7], [5, 8],
+                         [9, 1], [10, 4]],
+            "boundary": [0, 1, 2, 3, 4, 5, 6, 7]})");
+    QCOMPARE(mesh.nodeCount(), 11);
+  }
+
   void boundaryPolygonFollowsThePositions() {
     const Mesh mesh = parseMeshJson(kSquareMesh);
     std::vector<Vec2> moved = mesh.nodes;
@@ -1037,6 +1049,14 @@ private slots:
         "node index 9 out of range");
     row("crossing boundary", squareMeshWith("boundary", "[0, 2, 1, 3]"), "boundary", "crosses itself");
     row("flat boundary folds back", squareMeshWith("boundary", "[0, 4, 2]"), "boundary", "crosses itself");
+    row("inner ring as boundary", squareMeshWith("boundary", "[0, 1, 4]"), "nodes[2]",
+        "outside the boundary");
+    // An L of three unit cells (0.1 m): the boundary leaves out the fourth cell's corner, node 8.
+    row("node in a notch",
+        R"({"nodes": [[0, 0], [0.1, 0], [0.2, 0], [0.2, 0.1], [0.1, 0.1], [0.1, 0.2], [0, 0.2], [0, 0.1], [0.2, 0.2]],
+            "elements": [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 6], [6, 7], [7, 0], [1, 4], [4, 7], [5, 8], [3, 8]],
+            "boundary": [0, 1, 2, 3, 4, 5, 6, 7]})",
+        "nodes[8]", "outside the boundary");
   }
   void badMeshNamesTheField() {
     QFETCH(QByteArray, json);
