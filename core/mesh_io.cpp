@@ -63,6 +63,7 @@ std::size_t firstNodeOutside(const std::vector<Vec2>& nodes, const std::vector<c
       const Vec2& a = outline[e];
       const Vec2& b = outline[(e + 1) % edges];
       const Vec2 ab = b - a;
+      if (ab.squaredNorm() == 0.0) continue;  // two boundary nodes at one place: no edge
       const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
       if ((a + t * ab - p).norm() <= onEdge) {
         inside = true;  // on the boundary
