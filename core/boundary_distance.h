@@ -9,9 +9,13 @@
 
 namespace rheo {
 
-/// Each point remembers its last closest segment, and the search looks there first: the boundary moves
-/// little between samples. The first call for a point searches all segments. A point that jumps past a
-/// bump of a non-convex polygon between two calls may stay at a local minimum of the distance.
+/// Each point remembers its last closest segment, and the search walks downhill from there: the boundary
+/// moves little between samples. A walk alone can stop at a local minimum: inside a corner, or near a
+/// concave part, the distance along the polygon has one minimum per side. So a point's walk is trusted
+/// only within a distance of where the point was last certified. A certificate is a full search there:
+/// the closest segment, its basin (the segments on either side up to a rise of `reach_`, or to where the
+/// distance falls again), and the distance R to the nearest segment outside the basin. While the point stays
+/// within (R - d) / 2 of that place, no segment outside the basin can come closer than the basin's best.
 class BoundaryDistance {
 public:
   using Vec2 = Eigen::Vector2d;
@@ -38,6 +42,9 @@ public:
         radius = std::max(radius, (polygon[static_cast<size_t>(v % n_)] - centre).norm());
       blocks_.push_back({centre.x(), centre.y(), radius * (1.0 + 1e-12)});
     }
+    Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300), high = -low;
+    for (const Vec2& v : polygon) low = low.cwiseMin(v), high = high.cwiseMax(v);
+    reach_ = n_ == 0 ? 0.0 : 0.05 * (high - low).norm();
   }
   double meanDistance(const std::vector<Vec2>& points) {
     squared_.resize(points.size());
@@ -49,6 +56,8 @@ public:
 
   /// Point k's squared distance at p (m^2), after a call of squaredDistances() for all of them.
   double squaredDistanceOf(size_t k, const Vec2& p) { return squaredDistance(p.x(), p.y(), cache_[k]); }
+  /// Full searches so far (certificates), for tests and benchmarks.
+  long certificates() const { return certificates_; }
   /// The part of segment s closest to a point: its feature is 4 s + the part. Left is the interior's side
   /// of a counter-clockwise polygon; a point on the segment counts as left.
   enum SegmentPart { kInteriorLeft = 0, kStart = 1, kEnd = 2, kInteriorRight = 3 };
@@ -61,7 +70,7 @@ public:
   /// keeps its feature, its squared distance is a quadratic function of its position; on an interior
   /// its distance is linear in it. feature may be nullptr.
   void squaredDistances(const std::vector<Vec2>& points, double* squared, int* feature) {
-    if (cache_.size() != points.size()) cache_.assign(points.size(), -1);
+    if (cache_.size() != points.size()) cache_.assign(points.size(), Track{});
     for (size_t k = 0; k < points.size(); ++k) {
       const double px = points[k].x(), py = points[k].y();
       squared[k] = squaredDistance(px, py, cache_[k]);
@@ -70,15 +79,15 @@ public:
         feature[k] = kNoFeature;
         continue;
       }
-      const int slot = cache_[k] + 1;  // segment s is stored at s + 1
+      const int slot = cache_[k].segment + 1;  // segment s is stored at s + 1
       const auto i = static_cast<size_t>(slot);
       const double dx = px - ax_[i], dy = py - ay_[i];
       const double t = (dx * abx_[i] + dy * aby_[i]) * inverseLengthSquared_[i];
       const bool right = dx * aby_[i] - dy * abx_[i] > 0.0;
-      feature[k] = 4 * cache_[k] + (t <= 0.0   ? kStart
-                                    : t >= 1.0 ? kEnd
-                                    : right    ? kInteriorRight
-                                               : kInteriorLeft);
+      feature[k] = 4 * cache_[k].segment + (t <= 0.0   ? kStart
+                                            : t >= 1.0 ? kEnd
+                                            : right    ? kInteriorRight
+                                                       : kInteriorLeft);
     }
   }
 
@@ -102,13 +111,23 @@ private:
     const double ex = ax_[i] + t * abx_[i] - px, ey = ay_[i] + t * aby_[i] - py;
     return ex * ex + ey * ey;
   }
-  double squaredDistance(double px, double py, int& cached) const {
+  // A point's search state: its closest segment at the last call, and where it was certified.
+  struct Track {
+    int segment = -1;
+    double x = 0.0, y = 0.0;       // m, the place of the last certificate
+    double trustedSquared = -1.0;  // m^2, how far from there a walk is trusted, squared
+  };
+  double squaredDistance(double px, double py, Track& track) {
+    if (n_ == 0) return 0.0;
+    const double mx = px - track.x, my = py - track.y;
+    if (mx * mx + my * my < track.trustedSquared) return walk(px, py, track.segment);
+    return certify(px, py, track);
+  }
+  // Walks downhill from segment `cached` to the nearest local minimum, forwards and, when forwards does not
+  // descend, backwards; cached becomes that minimum. Mostly the segment is still the closest: its
+  // neighbours, evaluated together with it, say so.
+  double walk(double px, double py, int& cached) const {
     const int n = n_;
-    if (n == 0) return 0.0;
-    if (cached < 0) return closestSegment(px, py, cached);  // first call
-    // Later calls: walk downhill from the last closest segment to the nearest local minimum, forwards
-    // and, when forwards does not descend, backwards. Mostly the segment is still the closest: its
-    // neighbours, evaluated together with it, say so.
     const Eigen::Array2d before = pairSquaredDistance(px, py, cached - 1);  // cached - 1, cached
     const Eigen::Array2d after = pairSquaredDistance(px, py, cached + 1);   // cached + 1, cached + 2
     double best = before(1);
@@ -133,9 +152,64 @@ private:
     }
     return best;
   }
-  // The first call's search over all segments: the closest one, the first of equals, as a plain scan
-  // finds it. Blocks of segments whose bounding circle is farther than a distance already found are
-  // skipped (with a margin for rounding).
+  // A certificate at (px, py) (the class comment). The walk's minimum is checked against the nearest
+  // segment outside its basin; only when that is nearer (the walk stopped at a local minimum) does it
+  // search all segments. The first call searches all.
+  double certify(double px, double py, Track& track) {
+    ++certificates_;
+    double best = track.segment < 0 ? closestSegment(px, py, track.segment) : walk(px, py, track.segment);
+    Basin basin = basinOf(px, py, track.segment, best);
+    if (basin.outside < best) {
+      best = closestSegment(px, py, track.segment);
+      basin = basinOf(px, py, track.segment, best);
+    }
+    // Rounding: the basin's best and a segment outside it could differ by less than the error of the two.
+    const double d = std::sqrt(best);
+    const double trusted = 0.5 * (std::sqrt(basin.outside) - d) - 1e-12 * (d + reach_);
+    track.x = px, track.y = py;
+    track.trustedSquared = basin.whole ? 1e300 : trusted > 0.0 ? trusted * trusted : -1.0;
+    return best;
+  }
+  struct Basin {
+    double outside;  // m^2, the squared distance of the nearest segment outside, at most the cap
+    bool whole;      // the basin is the whole polygon
+  };
+  // The basin of a local minimum `segment` at squared distance best: the segments on either side while
+  // the distance does not fall, up to the cap (d + reach)^2.
+  Basin basinOf(double px, double py, int segment, double best) const {
+    const int n = n_;
+    const double d = std::sqrt(best);
+    const double cap = (d + reach_) * (d + reach_);
+    int forward = 0, backward = 0;  // segments of the basin after and before the minimum
+    for (double previous = best; forward + backward < n - 1; ++forward) {
+      const int s = segment + forward + 1;
+      const double next = segmentSquaredDistance(px, py, s >= n ? s - n : s);
+      if (next < previous || next >= cap) break;
+      previous = next;
+    }
+    for (double previous = best; forward + backward < n - 1; ++backward) {
+      const int s = segment - backward - 1;
+      const double next = segmentSquaredDistance(px, py, s < 0 ? s + n : s);
+      if (next < previous || next >= cap) break;
+      previous = next;
+    }
+    const int first = segment - backward < 0 ? segment - backward + n : segment - backward;
+    const int length = forward + backward + 1;
+    if (length == n) return {cap, true};
+    double outside = cap;
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      if (farBlock(blocks_[b], px, py, outside)) continue;
+      const int end = std::min(n, static_cast<int>(b + 1) * kBlock);
+      for (int s = static_cast<int>(b) * kBlock; s < end; ++s) {
+        const int offset = s >= first ? s - first : s - first + n;  // from the basin's first segment
+        if (offset >= length) outside = std::min(outside, segmentSquaredDistance(px, py, s));
+      }
+    }
+    return {outside, false};
+  }
+  // The search over all segments: the closest one, the first of equals, as a plain scan finds it. Blocks
+  // of segments whose bounding circle is farther than a distance already found are skipped (with a
+  // margin for rounding).
   double closestSegment(double px, double py, int& cached) const {
     double bound = 1e300;  // m^2, an upper bound of the answer: the blocks' first segments
     for (size_t b = 0; b < blocks_.size(); ++b)
@@ -143,9 +217,7 @@ private:
     double best = 1e300;
     cached = 0;
     for (size_t b = 0; b < blocks_.size(); ++b) {
-      const Block& block = blocks_[b];
-      const double lower = std::hypot(px - block.cx, py - block.cy) - block.radius;
-      if (lower > 0.0 && lower * lower > bound * (1.0 + 1e-9)) continue;
+      if (farBlock(blocks_[b], px, py, bound)) continue;
       const int end = std::min(n_, static_cast<int>(b + 1) * kBlock);
       for (int s = static_cast<int>(b) * kBlock; s < end; ++s)
         if (const double d = segmentSquaredDistance(px, py, s); d < best) best = d, cached = s;
@@ -157,11 +229,21 @@ private:
   struct Block {
     double cx, cy, radius;  // m, a circle around the block's segments
   };
+  // True when every segment of the block is farther from (px, py) than sqrt(bound) (bound in m^2), with a
+  // margin for rounding.
+  static bool farBlock(const Block& block, double px, double py, double bound) {
+    const double dx = px - block.cx, dy = py - block.cy;
+    const double reach = block.radius + std::sqrt(bound * (1.0 + 1e-9));
+    return dx * dx + dy * dy > reach * reach;
+  }
   std::vector<Block> blocks_;
   int n_;
   std::vector<double> ax_, ay_, abx_, aby_;   // m, segment starts and directions (padded, see above)
   std::vector<double> inverseLengthSquared_;  // 1/m^2
-  std::vector<int> cache_;
+  double reach_ =
+      0.0;  // m, how far above its best a certificate follows the basin: 5 % of the polygon's size
+  std::vector<Track> cache_;
+  long certificates_ = 0;
   std::vector<double> squared_;  // meanDistance()'s scratch
 };
 

@@ -72,9 +72,9 @@ private slots:
     }
   }
 
-  // Later calls walk from the last closest segment. Near a convex boundary, as the engine's boundary
-  // nodes are near the paper's desired shapes, that finds the closest segment as the points drift. (Near
-  // a concave part a point can switch to a far segment; the walk then stays at a local minimum.)
+  // Later calls walk from the last closest segment, trusted within the distance a certificate gives.
+  // Near a convex boundary, as the engine's boundary nodes are near the paper's desired shapes, that finds
+  // the closest segment as the points drift, and a point is rarely certified again.
   void driftingPointsNearAConvexBoundary_data() {
     QTest::addColumn<int>("vertices");
     QTest::newRow("4096-gon circle") << 4096;
@@ -100,6 +100,45 @@ private slots:
         p = Eigen::Rotation2Dd(0.01) * p;  // 0.4 mm along the boundary per call
         p += Vec2(0.1 * g(rng), 0.1 * g(rng));
       }
+    }
+    // A point moves about 0.4 mm a call and is trusted for about half the reach (5 % of the polygon's
+    // size: 2.8 mm): about one call in seven certifies, against all 21 600 for exact searches alone.
+    QVERIFY2(distance.certificates() < 21600 / 5, qPrintable(QString::number(distance.certificates())));
+  }
+
+  // Inside a corner, or near a concave part, the distance along the polygon has a minimum on each side: a
+  // walk alone stays on the side it started from when the other becomes closer. (Set 1's 12-point square
+  // had four boundary nodes measured to the wrong side of a corner, 1.92 mm mean instead of 1.88 mm.)
+  void driftingPointsInsideCornersAndNearConcaveParts_data() {
+    QTest::addColumn<std::vector<Vec2>>("polygon");
+    QTest::addColumn<double>("radius");  // m, where the points start, about the origin
+    // The paper's square, vertices (a, 0), (0, a), (-a, 0), (0, -a), a = 0.05 m, 1 024 segments a side.
+    std::vector<Vec2> square;
+    const Vec2 corners[] = {Vec2(0.05, 0.0), Vec2(0.0, 0.05), Vec2(-0.05, 0.0), Vec2(0.0, -0.05)};
+    for (int side = 0; side < 4; ++side)
+      for (int k = 0; k < 1024; ++k)
+        square.push_back(corners[side] + (corners[(side + 1) % 4] - corners[side]) * (k / 1024.0));
+    QTest::newRow("square, inside its corners") << square << 0.046;
+    QTest::newRow("4096-gon star, wobble 0.3") << star(4096, 0.3) << 0.04;
+    QTest::newRow("130-gon star, wobble 0.5") << star(130, 0.5) << 0.04;
+  }
+  void driftingPointsInsideCornersAndNearConcaveParts() {
+    QFETCH(std::vector<Vec2>, polygon);
+    QFETCH(double, radius);
+    BoundaryDistance distance(polygon);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0.0, 0.001);
+    std::vector<Vec2> points;
+    for (int k = 0; k < 72; ++k) {
+      // Clustered about the four corner directions of the square (every 90 degrees), 0.5 mm apart.
+      const double phi = std::numbers::pi / 2 * (k % 4) + 0.0125 * (k / 4 - 9);
+      points.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
+    }
+    for (int round = 0; round < 400; ++round) {
+      const double fast = distance.meanDistance(points), plain = scanMean(polygon, points);
+      QVERIFY2(std::abs(fast - plain) <= 1e-15 + 1e-12 * plain,
+               qPrintable(QString("round %1: %2 vs %3").arg(round).arg(fast).arg(plain)));
+      for (Vec2& p : points) p += Vec2(0.1 * g(rng), 0.1 * g(rng));  // 0.1 mm a call
     }
   }
 
