@@ -768,8 +768,10 @@ void validateController(const ControllerSpec& c) {
   requirePositive(r.qPosition, "controller.robust.q_position_per_s2");
   requirePositive(r.qVelocity, "controller.robust.q_velocity");
   requirePositive(r.lambda, "controller.robust.lambda");
-  require(r.massUncertainty >= 0.0 && r.massUncertainty < 1.0, "controller.robust.mass_uncertainty",
-          "must be in [0, 1), got " + numberText(r.massUncertainty));
+  require(r.massUncertainty >= 0.0 && r.massUncertainty < kMaxMassUncertainty,
+          "controller.robust.mass_uncertainty",
+          "must be in [0, 0.5), so that 1 - delta2 > 0 for any arm (paper eq. 35), got " +
+              numberText(r.massUncertainty));
   require(r.tensionUncertainty >= 0.0 && r.tensionUncertainty <= 10.0,
           "controller.robust.tension_uncertainty",
           "must be in [0, 10], got " + numberText(r.tensionUncertainty));

@@ -47,12 +47,18 @@ struct ActuatorSpec {
 };
 
 /// The robust outer loop of the appendix (eq. 21-36). Per contact, independent of the others.
+/// The robust loop's bound on the node mass error stays below this (exclusive). Its eq. 35 needs
+/// 1 - delta2 > 0, with delta2 = eps_m m_hat / (lambda_min(Lambda) + (1 - eps_m) m_hat)
+/// (core/coupled_dynamics.cpp): below 0.5 that holds whatever the arm; from 0.5 a light arm makes rho
+/// change sign and the run diverge.
+constexpr double kMaxMassUncertainty = 0.5;
+
 struct RobustSpec {
   bool enabled = false;
   double qPosition = 500.0;         // 1/s^2, Q_s weight on the position error (same scale as Kp)
   double qVelocity = 1.0;           // dimensionless, Q_s weight on the velocity error
   double lambda = 1e-4;             // m^2/s^2 (units of rho |w|), smoothing of eq. 33, > 0
-  double massUncertainty = 0.3;     // relative bound on the node mass error, < 1
+  double massUncertainty = 0.3;     // relative bound on the node mass error, < kMaxMassUncertainty
   double tensionUncertainty = 1.0;  // relative bound on each element's tension error
   double disturbanceFloor = 1.0;    // m/s^2, part of the disturbance bound delta3 that never decays: the
                                     // plant's internal state drifts away from the controller's estimate,

@@ -115,10 +115,11 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
       control, QStringLiteral("lambda"), tr("Smoothing \u03bb"), QStringLiteral("m/s\u00b3"), 1e-300, 1e9,
       0.0, tr("Smooths the switching term of eq. 33; > 0"),
       [](Scenario& s) -> double& { return s.controller.robust.lambda; }, 10.0);
-  addQuantity(control, QStringLiteral("massUncertainty"), tr("Mass uncertainty"), {}, 0.0, 0.999, 0.05,
-              tr("Relative bound on the node mass error, < 1"),
+  addQuantity(control, QStringLiteral("massUncertainty"), tr("Mass uncertainty"), {}, 0.0,
+              kMaxMassUncertainty - 1e-3, 0.05,
+              tr("Relative bound on the node mass error, < 0.5 (so that 1 - delta2 > 0, eq. 35)"),
               [](Scenario& s) -> double& { return s.controller.robust.massUncertainty; });
-  addQuantity(control, QStringLiteral("tensionUncertainty"), tr("Tension uncertainty"), {}, 0.0, 1e6, 0.1,
+  addQuantity(control, QStringLiteral("tensionUncertainty"), tr("Tension uncertainty"), {}, 0.0, 10.0, 0.1,
               tr("Relative bound on each element's tension error"),
               [](Scenario& s) -> double& { return s.controller.robust.tensionUncertainty; });
   addQuantity(control, QStringLiteral("disturbanceFloor"), tr("Disturbance floor"),

@@ -274,12 +274,24 @@ private slots:
     // The bracket, N, is what the claim below allows, with a margin: minimumHoldingGripForce throws when its
     // lower end already holds or its upper end does not, so a threshold outside it fails too, with
     // fewer bisection runs than a wide bracket (7 instead of 11; each is a run to the opening).
-    const double found = minimumHoldingGripForce(s, formula - 0.02, formula + 0.03, 2e-3);
-    qInfo("smallest grip force that holds: %.5f N; M g / (3 mu) = %.5f N", found, formula);
-    // Friction must carry the weight, so nothing below the formula holds; the small in-plane loads of
-    // the carry take a little more.
+    const double found = minimumHoldingGripForce(s, formula - 0.002, formula + 0.003, 2e-4);
+    qInfo("smallest grip force that never slips: %.5f N; M g / (3 mu) = %.5f N", found, formula);
+    // Friction must carry the weight, so nothing below the formula holds. The carry's in-plane loads
+    // (about 0.02 N a finger) take a little more: up to about 1e-3 N above the formula the object stays in
+    // the grip but slips now and then, so the bisection may land anywhere in that range.
     QVERIFY(found >= formula);
-    QVERIFY(found <= formula + 0.01);
+    QVERIFY(found <= formula + 2e-3);
+    // The formula itself is the edge: 0.01 % below it the object falls out of the grip, 0.01 % above it
+    // the grip keeps it to the opening.
+    for (const double factor : {1.0 - 1e-4, 1.0 + 1e-4}) {
+      Scenario edge = s;
+      edge.gripper.gripForce = factor * formula;
+      PickAndPlaceEngine e(edge, SetupMode::Batch);
+      const RunStatus status = e.advanceTo(GripperSchedule(edge.gripper).start(GripPhase::Open));
+      const bool fell =
+          status == RunStatus::Error && e.message().find("slipped out of the grip") != std::string::npos;
+      QVERIFY2(fell == (factor < 1.0), e.message().c_str());
+    }
   }
 
   // What the front ends read: samples with pose and fingers, frames with fingers, snapshot, work cell.

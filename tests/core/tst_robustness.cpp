@@ -2,10 +2,12 @@
 // keeps the nominal values. The nominal computed-torque law then needs tens of seconds to bring
 // the RMS error below 1e-4 m; the robust outer loop (appendix, eq. 21-36), with the documented
 // default bounds, Q_s and lambda, gets there at least ten times sooner and stays there.
+#include "core/controller.h"
 #include "core/scenario.h"
 #include "core/simulation.h"
 #include "paper_runs.h"
 
+#include <Eigen/Eigenvalues>
 #include <QtTest>
 #include <cmath>
 #include <limits>
@@ -40,6 +42,31 @@ private slots:
     QVERIFY(bundled("paper-task2-ellipse-robust.json").controller.robust.enabled);
   }
 
+  // The appendix's conditions, for the robust files' controller: A - BK is Hurwitz, P_s solves eq. 32 and
+  // is positive definite, and 1 - delta2 > 0 holds with the mismatch of Task 2 inside the mass bound.
+  void appendixConditionsHold() {
+    const Scenario s = bundled("paper-task2-ellipse-robust.json");
+    const double kp = s.controller.kp, kd = s.controller.kd;
+    const RobustSpec& r = s.controller.robust;
+    Eigen::Matrix2d closedLoop;  // A - BK for one axis, on (e, edot)
+    closedLoop << 0.0, 1.0, -kp, -kd;
+    const Eigen::Vector2cd poles = closedLoop.eigenvalues();
+    QVERIFY2(poles.real().maxCoeff() < 0.0, "A - BK is not Hurwitz");
+    const LyapunovBlock block = solveLyapunovBlock(kp, kd, r.qPosition, r.qVelocity);
+    Eigen::Matrix2d P;
+    P << block.p11, block.p12, block.p12, block.p22;
+    const Eigen::Matrix2d Q = Eigen::Vector2d(r.qPosition, r.qVelocity).asDiagonal();
+    const Eigen::Matrix2d residual = closedLoop.transpose() * P + P * closedLoop + Q;
+    QVERIFY2(residual.norm() < 1e-12 * Q.norm(), qPrintable(QString::number(residual.norm())));
+    QVERIFY(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues().minCoeff() > 0.0);
+    // delta2 = |(Lambda + m)^-1 (m_hat - m)| is bounded by eps_m m_hat / (lambda_min + (1 - eps_m) m_hat)
+    // when |m_hat - m| <= eps_m m_hat: Task 2's plant is 25 % heavier, the bound assumes 30 %. Below
+    // eps_m = 0.5 (the file's limit) the bound is below 1 even for a massless arm (lambda_min = 0).
+    QVERIFY(std::abs(s.plant.nodeMass - s.model.nodeMass) <= r.massUncertainty * s.model.nodeMass);
+    QVERIFY(r.massUncertainty / (1.0 - r.massUncertainty) < 1.0);
+    QVERIFY(kMaxMassUncertainty / (1.0 - kMaxMassUncertainty) <= 1.0);
+  }
+
   void robustLoopConvergesTenTimesSooner_data() { bothShapes(); }
   void robustLoopConvergesTenTimesSooner() {
     QFETCH(QString, shape);
@@ -53,6 +80,11 @@ private slots:
           qPrintable(shape), tNominal, tRobust, nominal.recording().samples.back().rmsError,
           robust.recording().samples.back().rmsError);
     QVERIFY2(tNominal >= 10.0, qPrintable(QString::number(tNominal)));  // tens of seconds
+    // Figs. 14a/15a: "not converged to zero up to 200 s". At 200 s the nominal error is still 1e-5 m or more
+    // (measured: 1.5e-5 m ellipse, 8.4e-5 m square), 600 times or more the robust loop's.
+    const double nominalEnd = nominal.recording().samples.back().rmsError;
+    QVERIFY2(nominalEnd >= 1e-5, qPrintable(QString::number(nominalEnd)));
+    QVERIFY(nominalEnd >= 600.0 * robust.recording().samples.back().rmsError);
     QVERIFY2(tRobust * 10.0 <= tNominal, qPrintable(QString("%1 vs %2").arg(tRobust).arg(tNominal)));
   }
 

@@ -556,10 +556,10 @@ private slots:
         "must be > 0");
     row("zero Q position", doc(R"("controller": {"robust": {"q_position_per_s2": 0}})"),
         "controller.robust.q_position_per_s2", "must be > 0");
-    row("mass uncertainty 1", doc(R"("controller": {"robust": {"mass_uncertainty": 1}})"),
-        "controller.robust.mass_uncertainty", "[0, 1)");
+    row("mass uncertainty 0.5", doc(R"("controller": {"robust": {"mass_uncertainty": 0.5}})"),
+        "controller.robust.mass_uncertainty", "[0, 0.5), so that 1 - delta2 > 0");
     row("negative mass uncertainty", doc(R"("controller": {"robust": {"mass_uncertainty": -0.1}})"),
-        "controller.robust.mass_uncertainty", "[0, 1)");
+        "controller.robust.mass_uncertainty", "[0, 0.5)");
     row("tension uncertainty 11", doc(R"("controller": {"robust": {"tension_uncertainty": 11}})"),
         "controller.robust.tension_uncertainty", "[0, 10]");
     row("negative disturbance floor", doc(R"("controller": {"robust": {"disturbance_floor_m_per_s2": -1}})"),

@@ -95,6 +95,27 @@ private slots:
     const double relaxation = sim.scenario().plant.relaxationTime();
     QVERIFY2(std::abs(tau - relaxation) < 0.05 * relaxation,
              qPrintable(QString("%1 s vs %2 s").arg(tau).arg(relaxation)));
+    // "The forces of all other contact points also reduce" (Figs. 12-13): from 1 s on, every contact's
+    // force falls from sample to sample, and by 60 s to under 3 % of its value at 2 s (measured: 2.60-2.68
+    // %).
+    const Sample& at2 = sampleAt(r, 2.0);
+    for (size_t c = 0; c < at2.contactForce.size(); ++c) {
+      double previous = std::numeric_limits<double>::infinity();
+      for (const Sample& x : r.samples) {
+        if (x.t < 1.0) continue;
+        const double f = x.contactForce[c].norm();
+        QVERIFY2(f <= previous + 1e-9, qPrintable(QString("contact %1 rises at %2 s").arg(c).arg(x.t)));
+        previous = f;
+      }
+      QVERIFY2(previous < 0.03 * at2.contactForce[c].norm(), qPrintable(QString("contact %1").arg(c)));
+    }
+    // "The dissimilarity is finite and bounded; hence the final shape is stable": over the last 30 s the
+    // boundary error moves by under 0.1 % of itself and the area error by under 1e-6 m^2 (0.02 % of the
+    // area; measured: at most 4.5e-7 m and 1.9e-7 m^2).
+    const Sample& at30 = sampleAt(r, 30.0);
+    const Sample& last = r.samples.back();
+    QVERIFY(std::abs(last.boundaryError - at30.boundaryError) < 1e-3 * last.boundaryError);
+    QVERIFY(std::abs(last.areaError - at30.areaError) < 1e-6);
     finalBoundaryError_[file] = r.samples.back().boundaryError;
   }
 
