@@ -647,6 +647,13 @@ void requireFinite(double x, const std::string& path) {
 void requireFinite(const Vec2& p, const std::string& path) {
   require(p.allFinite(), path, "must be finite numbers");
 }
+// An angle, deg. Ten turns either way is more than any shape or placement needs; beyond, a value is a slip
+// of the pen (and an editor's field could not show it).
+void requireAngle(double degrees, const std::string& path) {
+  requireFinite(degrees, path);
+  require(std::abs(degrees) <= kMaxAngleDeg * (1.0 + 1e-12), path,
+          "must be within -3600 and 3600 degrees (ten turns), got " + numberText(degrees));
+}
 // A place in the scene. A laboratory's places are metres apart; 1 km out a value is a slip of the pen, and
 // far enough out (1e155 m) the gripper's path length overflows and the hand becomes NaN.
 void requireInScene(const Vec2& p, const std::string& path) {
@@ -663,7 +670,7 @@ void validateShape(const ShapeSpec& spec, const std::string& path) {
   for (std::size_t k = 0; k < spec.points.size(); ++k)
     requireInScene(spec.points[k], element(child(path, "points_m"), k));
   requireInScene(spec.center, child(path, "center_m"));
-  requireFinite(spec.rotation, child(path, "rotation_deg"));
+  requireAngle(spec.rotation * 180.0 / std::numbers::pi, child(path, "rotation_deg"));
   std::unique_ptr<ClosedCurve> curve;
   try {
     curve = makeCurve(spec);
@@ -728,7 +735,7 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
   require(a.count <= boundaryNodes, child(path, "count"),
           std::to_string(a.count) + " actuators but the boundary has " + std::to_string(boundaryNodes) +
               " nodes");
-  requireFinite(a.firstAngleDeg, child(path, "first_angle_deg"));
+  requireAngle(a.firstAngleDeg, child(path, "first_angle_deg"));
   if (!a.nodes.empty()) {
     require(static_cast<int>(a.nodes.size()) == a.count, child(path, "count"),
             std::to_string(a.count) + " actuators but actuators.nodes lists " +

@@ -46,9 +46,9 @@ ActuatorPanel::ActuatorPanel(QWidget* parent) : QWidget(parent) {
   }
   quick->addStretch(1);
 
-  firstAngle_ =
-      makeQuantityBox(this, QStringLiteral("firstAngle"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
-                      tr("Polar angle of the first actuation point about the object's centroid"));
+  firstAngle_ = makeQuantityBox(this, QStringLiteral("firstAngle"), QStringLiteral("\u00b0"), -kMaxAngleDeg,
+                                kMaxAngleDeg, 5.0,
+                                tr("Polar angle of the first actuation point about the object's centroid"));
   connect(firstAngle_, &QDoubleSpinBox::valueChanged, this, [this](double deg) {
     Scenario next = withEquidistantActuators(scenario_);
     next.actuators.firstAngleDeg = deg;

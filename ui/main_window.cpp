@@ -156,7 +156,9 @@ void MainWindow::buildMenus() {
   examplesMenu_->setObjectName(QStringLiteral("examplesMenu"));
   file->addSeparator();
   file->addAction(tr("&Save"), QKeySequence::Save, this, &MainWindow::save);
-  file->addAction(tr("Save &As..."), QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  // QKeySequence::SaveAs has no binding outside GNOME and KDE: give the common one everywhere.
+  file->addAction(tr("Save &As..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this,
+                  &MainWindow::saveAs);
   file->addSeparator();
   QMenu* exportMenu = file->addMenu(tr("&Export"));
   exportMenu->addAction(tr("Scene (PNG, SVG)..."), this, &MainWindow::exportSceneDialog);
@@ -581,6 +583,22 @@ void MainWindow::openDialog() {
 }
 
 bool MainWindow::saveTo(const QString& path) {
+  if (interactive_) {
+    // A file the format refuses cannot be opened again, here or by rheoshape-cli, until it is fixed by
+    // hand: save it only when asked to (it may be the only copy of an unfinished edit).
+    try {
+      checkScenario(document_->scenario());
+    } catch (const ScenarioError& e) {
+      QMessageBox box(QMessageBox::Warning, tr("Save a scenario that will not open?"),
+                      tr("This scenario has an error, and RheoShape and rheoshape-cli will refuse the file "
+                         "until it is fixed:\n\n%1\n\nSave it anyway?")
+                          .arg(QString::fromStdString(e.what())),
+                      QMessageBox::Save | QMessageBox::Cancel, this);
+      box.button(QMessageBox::Save)->setText(tr("Save Anyway"));
+      box.setDefaultButton(QMessageBox::Cancel);
+      if (box.exec() != QMessageBox::Save) return false;
+    }
+  }
   try {
     saveScenario(document_->scenario(), QFile::encodeName(path).toStdString());
   } catch (const std::exception& e) {

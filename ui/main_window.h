@@ -71,7 +71,8 @@ public:
   bool openFile(const QString& path, bool askToSave = true);
   /// Opens a bundled example as a new, untitled document.
   bool openExample(const QString& path);
-  /// Saves the scenario to path atomically; false (and an error shown) on failure.
+  /// Saves the scenario to path atomically; false (and an error shown) on failure. A scenario the file
+  /// format refuses (checkScenario) is saved only when the user confirms it.
   bool saveTo(const QString& path);
   void newDocument();
   /// Starts the window on the bundled default scenario (a default-constructed one if missing).

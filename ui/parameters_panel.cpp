@@ -112,8 +112,8 @@ ParametersPanel::ParametersPanel(QWidget* parent) : QWidget(parent) {
               tr("Weight of the velocity error in Q_s"),
               [](Scenario& s) -> double& { return s.controller.robust.qVelocity; });
   addQuantity(
-      control, QStringLiteral("lambda"), tr("Smoothing \u03bb"), QStringLiteral("m/s\u00b3"), 1e-300, 1e9,
-      0.0, tr("Smooths the switching term of eq. 33; > 0"),
+      control, QStringLiteral("lambda"), tr("Smoothing \u03bb"), QStringLiteral("m\u00b2/s\u00b2"), 1e-300,
+      1e9, 0.0, tr("Smooths the switching term of eq. 33; > 0"),
       [](Scenario& s) -> double& { return s.controller.robust.lambda; }, 10.0);
   addQuantity(control, QStringLiteral("massUncertainty"), tr("Mass uncertainty"), {}, 0.0,
               kMaxMassUncertainty - 1e-3, 0.05,

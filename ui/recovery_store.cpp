@@ -1,5 +1,6 @@
 #include "ui/recovery_store.h"
 
+#include "core/json_messages.h"
 #include "core/recording_io.h"
 
 #include <QDir>
@@ -84,6 +85,11 @@ bool StaleRecoveryEntry::read(RecoveredWork* work, QString* error) const {
     }
     *work = std::move(w);
     return true;
+  } catch (const nlohmann::json::exception& e) {
+    // A missing key or a wrong type: the entry is damaged (say so, without nlohmann's prefix).
+    *error = QStringLiteral("%1: a damaged recovery entry (%2)")
+                 .arg(entryPath, QString::fromStdString(cleanJsonParserMessage(e.what())));
+    return false;
   } catch (const std::exception& e) {
     *error = QStringLiteral("%1: %2").arg(entryPath, QString::fromStdString(e.what()));
     return false;

@@ -20,6 +20,12 @@ int RunControls::positionForSpeed(double speed) {
   return std::clamp(static_cast<int>(std::lround(40.0 + 20.0 * std::log10(speed))), 0, kFastest - 1);
 }
 
+QString RunControls::speedText(double speed) {
+  if (!(speed > 0.0)) return tr("fastest");
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(speed))));
+  return QStringLiteral("%1\u00d7").arg(speed, 0, 'f', decimals);
+}
+
 RunControls::RunControls(SimulationController* controller, QWidget* parent)
     : QWidget(parent), controller_(controller) {
   run_ = new QAction(style()->standardIcon(QStyle::SP_MediaPlay), tr("&Run"), this);
@@ -53,12 +59,10 @@ RunControls::RunControls(SimulationController* controller, QWidget* parent)
   connect(speed_, &QSlider::valueChanged, this, [this](int position) {
     const double speed = speedForPosition(position);
     controller_->setSpeed(speed);
-    speedLabel_->setText(speed > 0.0 ? QStringLiteral("%1\u00d7").arg(speed, 0, 'g', 2) : tr("fastest"));
+    speedLabel_->setText(speedText(speed));
   });
   speed_->setValue(positionForSpeed(controller_->speed()));
-  speedLabel_->setText(controller_->speed() > 0.0
-                           ? QStringLiteral("%1\u00d7").arg(controller_->speed(), 0, 'g', 2)
-                           : tr("fastest"));
+  speedLabel_->setText(speedText(controller_->speed()));
 
   time_ = new QLabel(this);
   time_->setObjectName(QStringLiteral("timeLabel"));

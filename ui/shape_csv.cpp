@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,11 +15,16 @@ namespace rheo::ui {
 
 std::string shapePointsToCsv(const std::vector<Vec2>& points) {
   std::string out = "x_m,y_m\n";
-  char line[96];
+  char number[32];  // the longest double std::to_chars writes has 24 characters
+  const auto append = [&out, &number](double v) {
+    // The shortest text that reads back as the same double, as the result files write them.
+    out.append(number, std::to_chars(number, number + sizeof number, v).ptr);
+  };
   for (const Vec2& p : points) {
-    // 17 significant digits: a double survives the round trip exactly.
-    std::snprintf(line, sizeof line, "%.17g,%.17g\n", p.x(), p.y());
-    out += line;
+    append(p.x());
+    out += ',';
+    append(p.y());
+    out += '\n';
   }
   return out;
 }

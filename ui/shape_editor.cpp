@@ -96,9 +96,9 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
                              10000.0, 1.0, tr("Moves the shape"));
   centerY_ = makeQuantityBox(this, prefix + QStringLiteral("CenterY"), QStringLiteral("mm"), -10000.0,
                              10000.0, 1.0, tr("Moves the shape"));
-  rotation_ =
-      makeQuantityBox(this, prefix + QStringLiteral("Rotation"), QStringLiteral("\u00b0"), -360.0, 360.0, 5.0,
-                      tr("Rotates the shape counter-clockwise about the origin of its definition"));
+  rotation_ = makeQuantityBox(this, prefix + QStringLiteral("Rotation"), QStringLiteral("\u00b0"),
+                              -kMaxAngleDeg, kMaxAngleDeg, 5.0,
+                              tr("Rotates the shape counter-clockwise about the origin of its definition"));
   scale_ =
       makeQuantityBox(this, prefix + QStringLiteral("Scale"), {}, 1e-3, 1e3, 0.05, tr("Scales the shape"));
 
@@ -189,7 +189,10 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
         tr("CSV files (*.csv)"));
     if (path.isEmpty()) return;
     settings.setValue(QStringLiteral("folders/shapes"), QFileInfo(path).absolutePath());
-    if (const QString error = exportCsv(path); !error.isEmpty())
+    // The dialog adds no suffix where there is no native dialog (as under plain X11).
+    if (const QString error =
+            exportCsv(QFileInfo(path).suffix().isEmpty() ? path + QStringLiteral(".csv") : path);
+        !error.isEmpty())
       QMessageBox::warning(this, tr("Export shape"), tr("Cannot export %1:\n%2").arg(path, error));
   });
   auto* files = new QHBoxLayout;

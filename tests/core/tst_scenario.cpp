@@ -427,6 +427,10 @@ private slots:
     row("float for ring", doc(R"("object": {"mesh": {"ring_nodes": [6, 12.5]}})"),
         "object.mesh.ring_nodes[1]", "expected an integer");
     row("int out of range", doc(R"("actuators": {"count": 99999999999})"), "actuators.count", "out of range");
+    row("rotation past ten turns", doc(R"("target": {"rotation_deg": 3601})"), "target.rotation_deg",
+        "within -3600 and 3600 degrees");
+    row("first angle past ten turns", doc(R"("actuators": {"first_angle_deg": -1e300})"),
+        "actuators.first_angle_deg", "within -3600 and 3600 degrees");
     row("whole float out of range", doc(R"("actuators": {"count": 1e10})"), "actuators.count",
         "out of range");
     row("string for bool", doc(R"("controller": {"robust": {"enabled": "yes"}})"),

@@ -15,6 +15,7 @@
 #include <QAction>
 #include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QIcon>
 #include <QImage>
 #include <QMenu>
@@ -27,6 +28,7 @@
 #include <QTemporaryDir>
 #include <QTimer>
 #include <QtTest>
+#include <numbers>
 
 using namespace rheo;
 using namespace rheo::ui;
@@ -175,6 +177,69 @@ private slots:
     QCOMPARE(scenarioToJson(other.document()->scenario()), scenarioToJson(doc->scenario()));
     QCOMPARE(other.document()->scenario().controller.kp, 321.0);
     QCOMPARE(recentFiles().value(0), QFileInfo(path).absoluteFilePath());
+  }
+
+  // An edit the file format refuses (a ring of 2 nodes) is saved only when confirmed: the file could not be
+  // opened again until fixed by hand. Cancelled, nothing is written; confirmed, the work is kept.
+  void aScenarioThatWillNotOpenIsSavedOnlyWhenConfirmed() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    Scenario edited = doc->scenario();
+    edited.mesh.ringNodes = {2, 12};
+    doc->edit(edited, QStringLiteral("rings"));
+    QString question;
+    const auto answerWith = [&question](QMessageBox::StandardButton button) {
+      QTimer::singleShot(50, [button, &question] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (!box) return;
+        question = box->text();
+        QTest::mouseClick(static_cast<QWidget*>(box->button(button)), Qt::LeftButton);
+      });
+    };
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("rings.json"));
+    answerWith(QMessageBox::Cancel);
+    QVERIFY(!w.saveTo(path));
+    QVERIFY2(question.contains(QStringLiteral("object.mesh.ring_nodes[0]")), qPrintable(question));
+    QVERIFY(!QFile::exists(path));
+    QVERIFY(doc->isDirty());
+    question.clear();
+    answerWith(QMessageBox::Save);
+    QVERIFY(w.saveTo(path));
+    QVERIFY(!question.isEmpty());
+    QVERIFY(!doc->isDirty());
+    MainWindow other;
+    other.setInteractive(false);
+    QVERIFY(!other.openFile(path));  // as the question said
+    QVERIFY(other.lastError().contains(QStringLiteral("ring_nodes")));
+    // A valid scenario is saved without a question.
+    question.clear();
+    edited.mesh.ringNodes = {6, 12, 18, 36};
+    doc->edit(edited, QStringLiteral("rings"));
+    QVERIFY(w.saveTo(path));
+    QVERIFY(question.isEmpty());
+  }
+
+  // Angles past a turn are valid in a file and the editors show them as they are (they showed 360,
+  // their old limit, while the scene drew 450).
+  void anglesPastATurnAreShownAsTheFileHasThem() {
+    Scenario s;
+    s.target.rotation = 450.0 * std::numbers::pi / 180.0;
+    s.actuators.firstAngleDeg = 725.0;
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("turns.json"));
+    saveScenario(s, QFile::encodeName(path).toStdString());
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(w.openFile(path));
+    auto* rotation = w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredRotation"));
+    auto* firstAngle = w.findChild<QDoubleSpinBox*>(QStringLiteral("firstAngle"));
+    QVERIFY(rotation && firstAngle);
+    QCOMPARE(rotation->value(), 450.0);
+    QCOMPARE(firstAngle->value(), 725.0);
+    QVERIFY(!w.document()->isDirty());
   }
 
   void examplesMenuListsEveryBundledScenario() {

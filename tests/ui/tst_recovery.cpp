@@ -309,6 +309,19 @@ private slots:
     QVERIFY(!w.offerRecovery());
     QVERIFY2(text.contains(QStringLiteral("cannot be read")), qPrintable(text));
     QCOMPARE(entries(root), QStringList());
+    // Whole JSON with a key missing: said in words, without the JSON library's own prefix.
+    QVERIFY(QDir().mkpath(junk));
+    {
+      QFile f(QDir(junk).filePath(QStringLiteral("entry.json")));
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(R"({"format": "rheoshape-recovery", "version": 1, "dirty": true})");
+    }
+    text.clear();
+    QVERIFY(!w.offerRecovery());
+    QVERIFY2(text.contains(QStringLiteral("a damaged recovery entry (key 'original_path' not found)")),
+             qPrintable(text));
+    QVERIFY2(!text.contains(QStringLiteral("json.exception")), qPrintable(text));
+    QCOMPARE(entries(root), QStringList());
   }
 
   // A recovery folder that also holds other folders (RHEOSHAPE_RECOVERY_DIR pointed at a shared place):

@@ -80,6 +80,8 @@ private slots:
     const std::string csv = shapePointsToCsv(points);
     QVERIFY(csv.rfind("x_m,y_m\n", 0) == 0);
     QCOMPARE(parseShapePointsCsv(csv), points);
+    // The shortest text that reads back the same, as the scenario and result files write numbers.
+    QCOMPARE(shapePointsToCsv({{0.05, 0.0}, {-0.05, 1e-17}}), std::string("x_m,y_m\n0.05,0\n-0.05,1e-17\n"));
   }
 
   void csvParsingIsForgivingButNotSilent() {
