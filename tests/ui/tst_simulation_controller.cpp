@@ -2,6 +2,7 @@
 // reset and a failing load; the GUI-thread mirror of the recording must equal the engine's own
 // recording of the same scenario run standalone.
 #include "core/simulation.h"
+#include "ui/run_controls.h"
 #include "ui/simulation_controller.h"
 
 #include <QSignalSpy>
@@ -23,6 +24,15 @@ class SimulationControllerTest : public QObject {
   Q_OBJECT
 
 private slots:
+  // The speed label next to the slider: two significant digits, written out (it read "3.2e+02x").
+  void speedLabelsAreWrittenOut() {
+    QCOMPARE(RunControls::speedText(0.0), QStringLiteral("fastest"));
+    QCOMPARE(RunControls::speedText(RunControls::speedForPosition(90)), QStringLiteral("316\u00d7"));
+    QCOMPARE(RunControls::speedText(RunControls::speedForPosition(50)), QStringLiteral("3.2\u00d7"));
+    QCOMPARE(RunControls::speedText(1.0), QStringLiteral("1.0\u00d7"));
+    QCOMPARE(RunControls::speedText(RunControls::speedForPosition(10)), QStringLiteral("0.032\u00d7"));
+  }
+
   void loadThenRunToMirrorsTheEngine() {
     SimulationController controller;
     QSignalSpy loaded(&controller, &SimulationController::loaded);
