@@ -307,12 +307,14 @@ void MainWindow::wire() {
 }
 
 void MainWindow::onScenarioChanged() {
+  // A changed scenario is a new run; the old one stays in the plots (onRunLoaded). Loading it first
+  // clears the old run's state, so the scene shows the new rest state: the last state of a pick and
+  // place (its object at the place pose) widened the view fitted when the next file was opened.
+  replay_->goLive();
+  controller_->load(document_->scenario());
   refreshEditors();
   rebuildSceneContent();
   updatePreviewStatus();
-  // A changed scenario is a new run; the old one stays in the plots (onRunLoaded).
-  replay_->goLive();
-  controller_->load(document_->scenario());
 }
 
 void MainWindow::refreshEditors() {

@@ -260,6 +260,30 @@ private slots:
     QCOMPARE(pads->currentData().toInt(), int(PadType::Friction));  // the panel follows the document
   }
 
+  // Opening a shaping scenario after a pick and place fits the view to the new scenario: the old run's
+  // last state (the object at the place pose, 0.3 m away) used to be drawn and framed with it.
+  void aFileOpenedAfterAPickAndPlaceIsFittedToItself() {
+    MainWindow fresh;
+    fresh.resize(1300, 850);
+    fresh.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&fresh));
+    QVERIFY(fresh.openFile(scenarioPath("default.json"), false));
+    const ViewTransform expected = fresh.sceneView()->view();
+
+    MainWindow w;
+    w.resize(1300, 850);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(scenarioPath("paper-set2-shape-off.json"), false));
+    QTRY_COMPARE(w.controller()->state(), SimulationController::State::Ready);
+    setFastest(w);
+    w.controller()->runTo(9.0);  // the object set down at the place pose
+    QTRY_VERIFY_WITH_TIMEOUT(w.controller()->state() == SimulationController::State::Paused, 120000);
+    QVERIFY(w.openFile(scenarioPath("default.json"), false));
+    QCOMPARE(w.sceneView()->view().pixelsPerMetre, expected.pixelsPerMetre);
+    QCOMPARE(w.sceneView()->view().origin, expected.origin);
+  }
+
   void carryIsDrawnPlottedReplayedAndExported() {
     MainWindow w;
     w.resize(1500, 950);
