@@ -21,6 +21,7 @@
 #include "ui/time_series_plot.h"
 #include "ui/wheel_guard.h"
 
+#include <QAbstractSpinBox>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -115,6 +116,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildMenus();
   wire();
   guardWheel(this);  // every panel's fields exist by now
+  // A value entered, or the focus moving on, ends an undo step: a field's arrows merge into one step,
+  // two values typed at different times do not (ScenarioDocument::endStep).
+  for (QAbstractSpinBox* box : findChildren<QAbstractSpinBox*>())
+    connect(box, &QAbstractSpinBox::editingFinished, document_, &ScenarioDocument::endStep);
+  connect(qApp, &QApplication::focusChanged, document_, &ScenarioDocument::endStep);
   onScenarioChanged();
   updateTitle();
   // 1600 x 1000, or 90 % of a smaller screen's free area (a 1366 x 768 laptop); restoreSettings() then

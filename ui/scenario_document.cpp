@@ -16,7 +16,7 @@ ScenarioDocument::~ScenarioDocument() {
 void ScenarioDocument::edit(const Scenario& next, const QString& description, int mergeId) {
   // An "edit" that changes nothing (a kind chosen again, a drag that snapped back) is no step.
   if (scenarioToJson(next) == scenarioToJson(scenario_)) return;
-  undoStack_.push(new ScenarioEditCommand(this, scenario_, next, description, mergeId));
+  undoStack_.push(new ScenarioEditCommand(this, scenario_, next, description, mergeId, step_));
 }
 
 void ScenarioDocument::reset(const Scenario& scenario, const QString& fileName) {

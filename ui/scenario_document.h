@@ -26,6 +26,10 @@ public:
   /// edits with the same mergeId (>= 0) collapse into one step: a drag, or a spin box stepped with
   /// its arrows.
   void edit(const Scenario& next, const QString& description, int mergeId = -1);
+  /// Ends the step being merged: the next edit is a step of its own even with the same mergeId. The
+  /// window calls it when a value is entered (a spin box's editingFinished) and when the focus moves,
+  /// so that two values typed into one field at different times are two steps.
+  void endStep() { ++step_; }
   /// A fresh document (new, open, example): clears the history and marks it clean.
   void reset(const Scenario& scenario, const QString& fileName);
   /// After a save under fileName: the current state is the clean one.
@@ -57,6 +61,7 @@ private:
   QUndoStack undoStack_;
   QString fileName_;
   bool recovered_ = false;
+  int step_ = 0;  // edits merge only within one step (endStep)
 };
 
 }  // namespace rheo::ui

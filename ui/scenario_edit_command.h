@@ -11,8 +11,9 @@ class ScenarioDocument;
 
 class ScenarioEditCommand : public QUndoCommand {
 public:
+  /// step: the document's step (ScenarioDocument::endStep); commands merge only within one.
   ScenarioEditCommand(ScenarioDocument* document, Scenario before, Scenario after, const QString& text,
-                      int mergeId);
+                      int mergeId, int step);
   void undo() override;
   void redo() override;
   int id() const override { return mergeId_; }
@@ -23,6 +24,7 @@ private:
   Scenario before_;
   Scenario after_;
   int mergeId_;
+  int step_;
 };
 
 }  // namespace rheo::ui

@@ -14,6 +14,7 @@
 #include <QLabel>
 #include <QScrollArea>
 #include <QScrollBar>
+#include <QSpinBox>
 #include <QTabBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
@@ -200,6 +201,46 @@ private slots:
 
   // The wheel over a field it has not been clicked into scrolls the panel and leaves the field alone (a
   // scroll down the Parameters tab used to set the velocity gain to 0); a field with the focus takes it.
+  // Undo steps of a field: values typed and entered at different times are steps of their own (24 then
+  // 18 actuators undid to 36 in one go); its arrows merge into one step; stepped there and back is none.
+  void eachEnteredValueIsOneUndoStep() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.editorTabs()->setCurrentIndex(2);  // Actuators
+    auto* count = w.findChild<QSpinBox*>(QStringLiteral("actuatorCount"));
+    QVERIFY(count);
+    ScenarioDocument* doc = w.document();
+    QUndoStack* undo = doc->undoStack();
+    const int before = undo->count(), start = doc->scenario().actuators.count;
+    QVERIFY(!doc->isDirty());
+    const auto enter = [count](const QString& text) {
+      count->setFocus();
+      count->selectAll();
+      QTest::keyClicks(count, text);
+      QTest::keyClick(count, Qt::Key_Return);
+    };
+    enter(QStringLiteral("24"));
+    enter(QStringLiteral("18"));
+    QCOMPARE(undo->count(), before + 2);
+    undo->undo();
+    QCOMPARE(doc->scenario().actuators.count, 24);
+    undo->undo();
+    QCOMPARE(doc->scenario().actuators.count, start);
+    QVERIFY(!doc->isDirty());
+    // Arrows: three presses, one step.
+    w.sceneView()->setFocus();
+    count->setFocus();
+    for (int k = 0; k < 3; ++k) QTest::keyClick(count, Qt::Key_Up);
+    QCOMPARE(doc->scenario().actuators.count, start + 3);
+    QCOMPARE(undo->count(), before + 1);
+    // Back down to where the step began: no step, and the document clean again.
+    for (int k = 0; k < 3; ++k) QTest::keyClick(count, Qt::Key_Down);
+    QCOMPARE(doc->scenario().actuators.count, start);
+    QCOMPARE(undo->index(), before);
+    QVERIFY(!doc->isDirty());
+  }
+
   void theWheelScrollsThePanelPastItsFields() {
     MainWindow w;
     w.show();
