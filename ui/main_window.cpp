@@ -19,6 +19,7 @@
 #include "ui/shape_presets.h"
 #include "ui/simulation_controller.h"
 #include "ui/time_series_plot.h"
+#include "ui/undo_keys.h"
 #include "ui/wheel_guard.h"
 
 #include <QAbstractSpinBox>
@@ -116,6 +117,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildMenus();
   wire();
   guardWheel(this);  // every panel's fields exist by now
+  routeUndoKeysToTheWindow(this);
   // A value entered, or the focus moving on, ends an undo step: a field's arrows merge into one step,
   // two values typed at different times do not (ScenarioDocument::endStep).
   for (QAbstractSpinBox* box : findChildren<QAbstractSpinBox*>())
@@ -187,10 +189,10 @@ void MainWindow::buildMenus() {
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   QAction* undo = document_->undoStack()->createUndoAction(this, tr("&Undo"));
-  undo->setShortcut(QKeySequence::Undo);
+  undo->setShortcuts(QKeySequence::Undo);  // every binding of the platform, not only its first
   undo->setObjectName(QStringLiteral("undoAction"));
   QAction* redo = document_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redo->setShortcut(QKeySequence::Redo);
+  redo->setShortcuts(QKeySequence::Redo);  // Ctrl+Y and Ctrl+Shift+Z on Linux
   redo->setObjectName(QStringLiteral("redoAction"));
   edit->addAction(undo);
   edit->addAction(redo);

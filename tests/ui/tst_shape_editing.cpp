@@ -239,6 +239,13 @@ private slots:
     QCOMPARE(doc->scenario().actuators.count, start);
     QCOMPARE(undo->index(), before);
     QVERIFY(!doc->isDirty());
+    // Ctrl+Z with the focus still in the field undoes the document (it undid only the field's text).
+    enter(QStringLiteral("24"));
+    QVERIFY(count->hasFocus());
+    QTest::keyClick(count, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(doc->scenario().actuators.count, start);
+    QTest::keyClick(count, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo
+    QCOMPARE(doc->scenario().actuators.count, 24);
   }
 
   void theWheelScrollsThePanelPastItsFields() {
