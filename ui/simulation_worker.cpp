@@ -109,6 +109,7 @@ void SimulationWorker::step(double duration, quint64 command) {
   // At least one sample: the engine stops on the sample grid. In slices, so a long step still
   // leaves the lock free between them.
   until_ = std::min(simulation_->time() + std::max(duration, samplePeriod()), endTime());
+  history_.clear();  // as restartPacing: a step after a pause is measured on its own
   while (!reached()) {
     const double before = simulation_->time();
     if (isTerminal(advance(nextSliceEnd()))) break;
@@ -147,6 +148,7 @@ void SimulationWorker::requestStop() {
 }
 
 void SimulationWorker::restartPacing() {
+  history_.clear();  // the real-time factor of a new stretch of running: time spent paused is no part of it
   anchorWall_ = wall_.nsecsElapsed() * 1e-9;
   anchorSim_ = simulation_ ? simulation_->time() : 0.0;
 }

@@ -96,6 +96,15 @@ private slots:
     controller.setStepDuration(0.2);
     controller.step();
     QTRY_COMPARE(controller.time(), 0.25);
+    // A step after a pause: its real-time factor is its own, not the pause's (it read 0.04x: 0.05 s
+    // over the second and more spent paused). A 0.05 s step takes a few ms of the engine.
+    QTest::qWait(1200);
+    controller.setStepDuration(0.05);
+    QSignalSpy stepped(&controller, &SimulationController::progressed);
+    controller.step();
+    QVERIFY(stepped.wait(60000));
+    QTRY_COMPARE(controller.time(), 0.3);
+    QVERIFY2(controller.realTimeFactor() > 0.5, qPrintable(QString::number(controller.realTimeFactor())));
   }
 
   void pauseAndPlayInQuickSuccessionEndRunning() {
