@@ -336,6 +336,10 @@ void MainWindow::refreshEditors() {
                                   : tr("Pick and place keeps the object's initial shape; no target to edit"));
   initialEditor_->setShape(s.initialShape, preview.initialArea);
   actuators_->setScenario(s, preview);
+  // The gripper's three fingers are set on the Parameters tab; the arms' placement does not apply.
+  actuators_->setEnabled(shaping);
+  tabs_->setTabToolTip(2, shaping ? tr("Where the arms hold the object, and their bases")
+                                  : tr("Pick and place uses the gripper's three fingers (Parameters tab)"));
   parameters_->setScenario(s);
 }
 

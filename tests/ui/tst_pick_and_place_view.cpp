@@ -21,6 +21,7 @@
 #include <QImage>
 #include <QPainter>
 #include <QSlider>
+#include <QSpinBox>
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
@@ -254,6 +255,8 @@ private slots:
     pads->setCurrentIndex(attached);
     emit pads->activated(attached);
     QVERIFY(w.document()->scenario().gripper.pad == PadType::Attached);
+    // The arms' placement does not apply to the gripper (its Count read 36 with 3 fingers).
+    QVERIFY(!w.findChild<QSpinBox*>(QStringLiteral("actuatorCount"))->isEnabled());
     QVERIFY(w.document()->isDirty());
     w.document()->undoStack()->undo();
     QVERIFY(w.document()->scenario().gripper.pad == PadType::Friction);
