@@ -34,7 +34,7 @@ struct SceneContent {
   std::vector<bool> fingerSlip;    // per fingertip: the friction cone was exceeded
   std::vector<Vec2> fingerForces;  // N, in-plane force of each fingertip on the object
   double time = 0.0;               // s
-  QString caption;                 // top-left text, e.g. the time and scenario name
+  QString caption;                 // top-left text, "name   t = 1.20 s" (fittedCaption keeps the time)
   QString error;                   // shown in red when the scenario cannot be built
 };
 

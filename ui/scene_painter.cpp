@@ -351,6 +351,16 @@ bool armJoints(const SceneContent& content, int c, Vec2* elbow, Vec2* tip) {
   }
 }
 
+QString fittedCaption(const QString& caption, const QFontMetricsF& fm, double width) {
+  if (fm.horizontalAdvance(caption) <= width) return caption;
+  const qsizetype split = caption.lastIndexOf(QStringLiteral("   "));
+  if (split <= 0) return fm.elidedText(caption, Qt::ElideRight, width);
+  const QString time = caption.mid(split);
+  return fm.elidedText(caption.left(split), Qt::ElideRight,
+                       std::max(0.0, width - fm.horizontalAdvance(time))) +
+         time;
+}
+
 QRectF sceneWorldBounds(const SceneContent& content) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   const auto add = [&](const Vec2& p) {
@@ -416,7 +426,8 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
   double textTop = viewport.top() + 8.0;
   painter.setPen(Qt::black);
   if (!content.caption.isEmpty()) {
-    painter.drawText(QPointF(viewport.left() + 12.0, textTop + fm.ascent()), content.caption);
+    painter.drawText(QPointF(viewport.left() + 12.0, textTop + fm.ascent()),
+                     fittedCaption(content.caption, fm, viewport.width() - 24.0));
     textTop += fm.height() + 6.0;
   }
   if (layers.legend) {

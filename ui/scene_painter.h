@@ -4,6 +4,7 @@
 #include "ui/scene_content.h"
 #include "ui/view_transform.h"
 
+#include <QFontMetricsF>
 #include <QPainter>
 #include <QRectF>
 
@@ -15,6 +16,10 @@ void paintScene(QPainter& painter, const SceneContent& content, const ViewTransf
 
 /// World bounds (m) of everything the scene draws: mesh, outlines, targets, bases, arms.
 QRectF sceneWorldBounds(const SceneContent& content);
+
+/// The caption as it fits in width (pixels of fm): its time, the part from its last three spaces on
+/// ("   t = 1.20 s"), stays whole; the scenario name before it is cut short with an ellipsis.
+QString fittedCaption(const QString& caption, const QFontMetricsF& fm, double width);
 
 /// Elbow and tip (m) of contact c's arm from its base and angles; false without angles.
 bool armJoints(const SceneContent& content, int c, Vec2* elbow, Vec2* tip);

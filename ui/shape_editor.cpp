@@ -84,11 +84,14 @@ ShapeEditor::ShapeEditor(Role role, QWidget* parent) : QWidget(parent), role_(ro
   add->setToolTip(tr("Splits the longest edge of the control polygon"));
   auto* remove = new QPushButton(tr("Remove point"), pointButtons_);
   remove->setToolTip(tr("Removes the control point that changes the area least"));
-  auto* pointRow = new QHBoxLayout(pointButtons_);
-  pointRow->setContentsMargins(0, 0, 0, 0);
-  pointRow->addWidget(pointsLabel_);
+  // The count above its two buttons: in one line the three overflowed the dock at its usual width.
+  auto* pointColumn = new QVBoxLayout(pointButtons_);
+  pointColumn->setContentsMargins(0, 0, 0, 0);
+  pointColumn->addWidget(pointsLabel_);
+  auto* pointRow = new QHBoxLayout;
   pointRow->addWidget(add);
   pointRow->addWidget(remove);
+  pointColumn->addLayout(pointRow);
   connect(add, &QPushButton::clicked, this, &ShapeEditor::addPoint);
   connect(remove, &QPushButton::clicked, this, &ShapeEditor::removePoint);
 

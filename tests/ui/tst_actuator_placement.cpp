@@ -5,6 +5,7 @@
 #include "core/planner.h"
 #include "ui/main_window.h"
 #include "ui/scenario_document.h"
+#include "ui/scene_painter.h"
 #include "ui/scene_view.h"
 #include "ui/simulation_controller.h"
 
@@ -43,6 +44,21 @@ class ActuatorPlacementTest : public QObject {
   Q_OBJECT
 
 private slots:
+  // The scene's caption keeps its time when a long scenario name does not fit (Task 2's names hid it).
+  void aLongCaptionKeepsItsTime() {
+    const QFontMetricsF fm(QGuiApplication::font());
+    const QString name =
+        QStringLiteral("Task 2: circle to square, 36 points, mismatched plant, robust controller");
+    const QString caption = name + QStringLiteral("   t = 12.34 s");
+    const double width = fm.horizontalAdvance(caption) * 0.6;
+    const QString fitted = fittedCaption(caption, fm, width);
+    QVERIFY2(fitted.endsWith(QStringLiteral("   t = 12.34 s")), qPrintable(fitted));
+    QVERIFY2(fitted.startsWith(QStringLiteral("Task 2: circle")), qPrintable(fitted));
+    QVERIFY(fitted.contains(QChar(0x2026)));  // the ellipsis
+    QVERIFY(fm.horizontalAdvance(fitted) <= width);
+    QCOMPARE(fittedCaption(caption, fm, 1e6), caption);  // room enough: unchanged
+  }
+
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
     QCoreApplication::setOrganizationName(QStringLiteral("RheoShapeTest"));

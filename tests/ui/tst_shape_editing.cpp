@@ -248,6 +248,33 @@ private slots:
     QCOMPARE(doc->scenario().actuators.count, 24);
   }
 
+  // Every kind's fields fit the dock at the window's size: the polygon's point count and its two buttons
+  // in one row made the Desired tab scroll sideways and cut "Remove point" off.
+  void everyKindFitsTheDocksWidth() {
+    MainWindow w;
+    w.resize(1260, 810);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* kind = w.findChild<QComboBox*>(QStringLiteral("desiredKind"));
+    QVERIFY(kind);
+    QScrollArea* scroll = nullptr;
+    for (QWidget* p = kind->parentWidget(); p && !scroll; p = p->parentWidget())
+      scroll = qobject_cast<QScrollArea*>(p);
+    QVERIFY(scroll);
+    for (const QString& name : {QStringLiteral("Polygon"), QStringLiteral("B-spline"), QStringLiteral("Star"),
+                                QStringLiteral("Superellipse"), QStringLiteral("Ellipse")}) {
+      const int index = kind->findText(name);
+      QVERIFY2(index >= 0, qPrintable(name));
+      kind->setCurrentIndex(index);
+      emit kind->activated(index);  // as a user's choice
+      QCoreApplication::processEvents();
+      QVERIFY2(
+          scroll->horizontalScrollBar()->maximum() == 0,
+          qPrintable(
+              QStringLiteral("%1: %2 px too wide").arg(name).arg(scroll->horizontalScrollBar()->maximum())));
+    }
+  }
+
   void theWheelScrollsThePanelPastItsFields() {
     MainWindow w;
     w.show();
