@@ -38,6 +38,11 @@ void typeValue(QDoubleSpinBox* box, const QString& text) {
   QTest::keyClicks(box, text);
   QTest::keyClick(box, Qt::Key_Return);
 }
+QScrollArea* enclosingScrollArea(QWidget* field) {
+  for (QWidget* p = field->parentWidget(); p; p = p->parentWidget())
+    if (auto* scroll = qobject_cast<QScrollArea*>(p)) return scroll;
+  return nullptr;
+}
 }  // namespace
 
 class ShapeEditingTest : public QObject {
@@ -257,9 +262,7 @@ private slots:
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     auto* kind = w.findChild<QComboBox*>(QStringLiteral("desiredKind"));
     QVERIFY(kind);
-    QScrollArea* scroll = nullptr;
-    for (QWidget* p = kind->parentWidget(); p && !scroll; p = p->parentWidget())
-      scroll = qobject_cast<QScrollArea*>(p);
+    QScrollArea* scroll = enclosingScrollArea(kind);
     QVERIFY(scroll);
     for (const QString& name : {QStringLiteral("Polygon"), QStringLiteral("B-spline"), QStringLiteral("Star"),
                                 QStringLiteral("Superellipse"), QStringLiteral("Ellipse")}) {
@@ -283,9 +286,7 @@ private slots:
     QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
     auto* kd = w.findChild<QDoubleSpinBox*>(QStringLiteral("kd"));
     QVERIFY(kd);
-    QScrollArea* scroll = nullptr;
-    for (QWidget* p = kd->parentWidget(); p && !scroll; p = p->parentWidget())
-      scroll = qobject_cast<QScrollArea*>(p);
+    QScrollArea* scroll = enclosingScrollArea(kd);
     QVERIFY(scroll);
     QVERIFY(scroll->verticalScrollBar()->maximum() > 0);
     const double gain = w.document()->scenario().controller.kd;
