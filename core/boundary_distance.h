@@ -12,10 +12,11 @@ namespace rheo {
 /// Each point remembers its last closest segment, and the search walks downhill from there: the boundary
 /// moves little between samples. A walk alone can stop at a local minimum: inside a corner, or near a
 /// concave part, the distance along the polygon has one minimum per side. So a point's walk is trusted
-/// only within a distance of where the point was last certified. A certificate is a full search there:
-/// the closest segment, its basin (the segments on either side up to a rise of `reach_`, or to where the
-/// distance falls again), and the distance R to the nearest segment outside the basin. While the point stays
-/// within (R - d) / 2 of that place, no segment outside the basin can come closer than the basin's best.
+/// only within a distance of where the point was last certified. A certificate, at the point's place,
+/// takes the walk's minimum d and its basin (the segments on either side up to a rise of `reach_`, or to
+/// where the distance falls again) and finds R, the distance of the nearest segment outside the basin
+/// (all segments are searched when R < d). While the point stays within (R - d) / 2 of that place, no
+/// segment outside the basin can come closer than the basin's best.
 class BoundaryDistance {
 public:
   using Vec2 = Eigen::Vector2d;
@@ -240,8 +241,8 @@ private:
   int n_;
   std::vector<double> ax_, ay_, abx_, aby_;   // m, segment starts and directions (padded, see above)
   std::vector<double> inverseLengthSquared_;  // 1/m^2
-  double reach_ =
-      0.0;  // m, how far above its best a certificate follows the basin: 5 % of the polygon's size
+  // m, how far above its best a certificate follows the basin: 5 % of the polygon's size.
+  double reach_ = 0.0;
   std::vector<Track> cache_;
   long certificates_ = 0;
   std::vector<double> squared_;  // meanDistance()'s scratch

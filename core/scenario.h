@@ -46,13 +46,13 @@ struct ActuatorSpec {
   int elbowSign = +1;        // elbow branch of every arm (+1 or -1)
 };
 
-/// The robust outer loop of the appendix (eq. 21-36). Per contact, independent of the others.
 /// The robust loop's bound on the node mass error stays below this (exclusive). Its eq. 35 needs
 /// 1 - delta2 > 0, with delta2 = eps_m m_hat / (lambda_min(Lambda) + (1 - eps_m) m_hat)
 /// (core/coupled_dynamics.cpp): below 0.5 that holds whatever the arm; from 0.5 a light arm makes rho
 /// change sign and the run diverge.
 constexpr double kMaxMassUncertainty = 0.5;
 
+/// The robust outer loop of the appendix (eq. 21-36). Per contact, independent of the others.
 struct RobustSpec {
   bool enabled = false;
   double qPosition = 500.0;         // 1/s^2, Q_s weight on the position error (same scale as Kp)
