@@ -95,6 +95,11 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
 bool PlotsPanel::startRun(const std::vector<Contact>& contacts, const QString& previousLabel,
                           const QString& currentLabel) {
   const bool hadData = rms_->traceData(QStringLiteral("rms")).size() > 1;
+  if (hadData) {
+    // The kept run is named by its label ("#1 36 act. ellipse: RMS error"): "(this run)" would be wrong.
+    rms_->renameTrace(QStringLiteral("rms"), tr("RMS error"));
+    area_->renameTrace(QStringLiteral("area"), tr("|A \u2212 A_d|"));
+  }
   for (TimeSeriesPlot* plot : {rms_, forces_, area_}) {
     if (hadData)
       plot->archiveTraces(previousLabel);

@@ -105,6 +105,14 @@ void TimeSeriesPlot::setTrace(const QString& key, const QString& name, const QCo
   scheduleRefresh();
 }
 
+void TimeSeriesPlot::renameTrace(const QString& key, const QString& name) {
+  if (Trace* trace = find(key)) {
+    trace->name = name;
+    trace->series->setName(name);
+    scheduleRefresh();
+  }
+}
+
 void TimeSeriesPlot::appendToTrace(const QString& key, const QVector<QPointF>& more) {
   if (Trace* trace = find(key); trace && !more.isEmpty()) {
     trace->data += more;
@@ -363,19 +371,29 @@ void TimeSeriesPlot::setCursorTime(std::optional<double> t) {
   viewport()->update();
 }
 
-QString TimeSeriesPlot::readoutAt(double t) const {
+QStringList TimeSeriesPlot::readoutParts(double t) const {
   QStringList parts;
   parts << QStringLiteral("t = %1 s").arg(t, 0, 'f', 3);
+  // A trace has a value at t when its nearest sample is at most a sample period away, or, for a trace
+  // of one sample, a few pixels: a run reset to t = 0 has no value at 30 s.
+  const double plotWidth = chart()->plotArea().width();
+  const double pixel = plotWidth > 0.0 ? (xAxis_->max() - xAxis_->min()) / plotWidth : 0.0;
   for (const Trace& trace : traces_) {
-    if (trace.archived || trace.data.isEmpty()) continue;
+    if (trace.data.isEmpty()) continue;
     auto it = std::lower_bound(trace.data.begin(), trace.data.end(), t,
                                [](const QPointF& p, double x) { return p.x() < x; });
     if (it == trace.data.end()) --it;
     if (it != trace.data.begin() && std::abs((it - 1)->x() - t) < std::abs(it->x() - t)) --it;
+    const double period = trace.data.size() > 1 ? (trace.data.back().x() - trace.data.front().x()) /
+                                                      double(trace.data.size() - 1)
+                                                : 0.0;
+    if (std::abs(it->x() - t) > std::max(period, 3.0 * pixel)) continue;
     parts << QStringLiteral("%1 = %2").arg(trace.name, formatValue(it->y()));
   }
-  return parts.join(QStringLiteral("   "));
+  return parts;
 }
+
+QString TimeSeriesPlot::readoutAt(double t) const { return readoutParts(t).join(QStringLiteral("   ")); }
 
 void TimeSeriesPlot::mousePressEvent(QMouseEvent* event) {
   if (event->button() == Qt::MiddleButton ||
@@ -413,10 +431,10 @@ void TimeSeriesPlot::mouseMoveEvent(QMouseEvent* event) {
   if (chart()->plotArea().contains(chartPos)) {
     hoverTime_ = chart()->mapToValue(chartPos, anchor_).x();
     emit hoverReadoutChanged(readoutAt(*hoverTime_));
+    viewport()->update();
   } else {
-    hoverTime_.reset();
+    clearHover();
   }
-  viewport()->update();
   QChartView::mouseMoveEvent(event);
 }
 
@@ -472,13 +490,29 @@ void TimeSeriesPlot::keyPressEvent(QKeyEvent* event) {
   event->accept();
 }
 
-void TimeSeriesPlot::leaveEvent(QEvent* event) {
+void TimeSeriesPlot::clearHover() {
+  if (!hoverTime_) return;
   hoverTime_.reset();
   viewport()->update();
+  emit hoverReadoutChanged(QString());
+}
+
+void TimeSeriesPlot::leaveEvent(QEvent* event) {
+  clearHover();
   QChartView::leaveEvent(event);
 }
 
+void TimeSeriesPlot::hideEvent(QHideEvent* event) {
+  // No signal: a plot hides as its window is destroyed, when the status bar that shows the read-out
+  // may be gone (its message times out by itself).
+  hoverTime_.reset();
+  QChartView::hideEvent(event);
+}
+
 void TimeSeriesPlot::contextMenuEvent(QContextMenuEvent* event) {
+  // The menu, and the export dialog it may open, take the mouse: no leave event reaches the plot, and
+  // the read-out would stay, covering the traces. The next mouse move over the plot brings it back.
+  clearHover();
   QMenu menu(this);
   menu.addAction(tr("Autoscale"), this, [this] { autoscale(); });
   if (allowLog_) {
@@ -516,14 +550,27 @@ void TimeSeriesPlot::drawForeground(QPainter* painter, const QRectF& rect) {
     const double x = xOf(*hoverTime_);
     painter->setPen(QPen(QColor(0, 0, 0, 90), 1.0, Qt::DashLine));
     painter->drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
-    const QString text = readoutAt(*hoverTime_);
-    const QRectF box = painter->fontMetrics().boundingRect(text).adjusted(-4, -2, 4, 2);
-    const QRectF placed(area.left() + 6.0, area.top() + 6.0, box.width(), box.height());
+    // One line a trace, in the top corner away from the cursor, so that it does not cover the traces
+    // being read, and over at most half the plot's height: the status bar has the whole read-out.
+    QStringList lines = readoutParts(*hoverTime_);
+    const int fit = std::max(2, int(0.5 * area.height() / painter->fontMetrics().lineSpacing()));
+    if (lines.size() > fit) {
+      const qsizetype more = lines.size() - (fit - 1);
+      lines.resize(fit - 1);
+      lines << tr("and %1 more (in the status bar)").arg(more);
+    }
+    const QString text = lines.join(QLatin1Char('\n'));
+    const QRectF box = painter->fontMetrics()
+                           .boundingRect(QRect(0, 0, 10000, 10000), Qt::AlignLeft, text)
+                           .adjusted(-4, -2, 4, 2);
+    const bool right = x < area.center().x();
+    const QRectF placed(right ? area.right() - 6.0 - box.width() : area.left() + 6.0, area.top() + 6.0,
+                        box.width(), box.height());
     painter->setPen(Qt::NoPen);
     painter->setBrush(QColor(255, 255, 255, 220));
     painter->drawRect(placed);
     painter->setPen(Qt::black);
-    painter->drawText(placed, Qt::AlignCenter, text);
+    painter->drawText(placed.adjusted(4, 2, -4, -2), Qt::AlignLeft | Qt::AlignTop, text);
   }
   painter->restore();
 }

@@ -26,6 +26,8 @@ public:
 
   /// Creates or replaces the current run's trace `key` with its full data.
   void setTrace(const QString& key, const QString& name, const QColor& color, const QVector<QPointF>& data);
+  /// Renames the current run's trace `key` (legend and read-out), keeping its data.
+  void renameTrace(const QString& key, const QString& name);
   /// Appends to trace `key` (which must exist).
   void appendToTrace(const QString& key, const QVector<QPointF>& more);
   void removeTrace(const QString& key);
@@ -57,8 +59,11 @@ public:
   /// The replay cursor at time t (s); nullopt hides it.
   void setCursorTime(std::optional<double> t);
   std::optional<double> cursorTime() const { return cursorTime_; }
-  /// What the hover read-out shows for x = t (s), e.g. "t = 1.200 s   RMS error = 2.1e-03 m".
+  /// What the hover read-out shows for x = t (s), e.g. "t = 1.200 s   RMS error = 2.1e-03": every trace,
+  /// earlier runs' too, whose data cover t (no farther than about a sample period from a sample).
   QString readoutAt(double t) const;
+  /// The time (s) under the mouse while the read-out box and its dashed line are shown.
+  std::optional<double> hoverTime() const { return hoverTime_; }
 
   bool savePng(const QString& path, double scale = 2.0);
   bool saveSvg(const QString& path);
@@ -82,6 +87,7 @@ protected:
   void wheelEvent(QWheelEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
   void leaveEvent(QEvent* event) override;
+  void hideEvent(QHideEvent* event) override;
   void contextMenuEvent(QContextMenuEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
   void drawForeground(QPainter* painter, const QRectF& rect) override;
@@ -109,6 +115,9 @@ private:
   QVector<QPointF> forDisplay(const QVector<QPointF>& data) const;
   void applyAutoscale();
   double logFloor() const;
+  /// Hides the read-out box: the mouse is gone (left, a menu or dialog took it, the plot hid).
+  void clearHover();
+  QStringList readoutParts(double t) const;
   template <class Paint>
   bool renderWith(Paint&& paint);
 
