@@ -28,6 +28,31 @@ const QColor kRunPalette[] = {QColor(255, 127, 14), QColor(44, 160, 44),   QColo
                               QColor(188, 189, 34), QColor(23, 190, 207)};
 constexpr int kMaxArchivedRuns = 8;
 
+// Tick spacing: at least this many pixels between two labels, so that they never overlap or elide.
+constexpr double kPixelsPerXTick = 80.0;
+constexpr double kPixelsPerYTick = 28.0;
+
+// The smallest 1, 2 or 5 x 10^k that divides span into at most maxIntervals steps.
+double niceStep(double span, double maxIntervals) {
+  const double raw = span / std::max(1.0, maxIntervals);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double mantissa : {1.0, 2.0, 5.0})
+    if (mantissa * decade >= raw * (1.0 - 1e-9)) return mantissa * decade;
+  return 10.0 * decade;
+}
+
+// A printf format that shows multiples of step up to largest (both > 0) with every digit that differs
+// between two ticks and no more: "%.2g" for 0, 10, ..., 60; "%.6g" for 12.3452 in steps of 1e-4;
+// "%.1g" for 2e-05 in steps of 1e-5.
+QString tickLabelFormat(double step, double largest) {
+  const int stepExponent = static_cast<int>(std::floor(std::log10(step)));
+  const int largestExponent = static_cast<int>(std::floor(std::log10(std::max(largest, step))));
+  int digits = std::max(1, largestExponent - stepExponent + 1);
+  // "%g" writes 50 as 5e+01 with one digit: whole numbers up to 1e6 get all theirs.
+  if (largestExponent >= 0 && largestExponent < 6) digits = std::max(digits, largestExponent + 1);
+  return QStringLiteral("%.%1g").arg(std::min(digits, 12));
+}
+
 QString formatValue(double v) {
   if (v == 0.0) return QStringLiteral("0");
   const double a = std::abs(v);
@@ -53,13 +78,13 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, const QString& yTitle, bool
 
   xAxis_ = new QValueAxis;
   xAxis_->setTitleText(tr("time (s)"));
-  xAxis_->setLabelFormat(QStringLiteral("%.3g"));
   chart()->addAxis(xAxis_, Qt::AlignBottom);
+  keepTicksNice(xAxis_, kPixelsPerXTick);
   auto* y = new QValueAxis;
   y->setTitleText(yTitle_);
-  y->setLabelFormat(QStringLiteral("%.3g"));
   yAxis_ = y;
   chart()->addAxis(yAxis_, Qt::AlignLeft);
+  keepTicksNice(y, kPixelsPerYTick);
 
   anchor_ = new QLineSeries;
   anchor_->setName(QStringLiteral("_anchor"));
@@ -240,12 +265,13 @@ void TimeSeriesPlot::setLogarithmic(bool on) {
     auto* axis = new QLogValueAxis;
     axis->setBase(10.0);
     axis->setLabelFormat(QStringLiteral("%.0e"));
-    axis->setMinorTickCount(8);
+    axis->setMinorTickCount(0);
     yAxis_ = axis;
+    connect(axis, &QLogValueAxis::rangeChanged, this, [this] { updateLogTicks(); });
   } else {
     auto* axis = new QValueAxis;
-    axis->setLabelFormat(QStringLiteral("%.3g"));
     yAxis_ = axis;
+    keepTicksNice(axis, kPixelsPerYTick);
   }
   yAxis_->setTitleText(yTitle_);
   chart()->addAxis(yAxis_, Qt::AlignLeft);
@@ -263,13 +289,18 @@ void TimeSeriesPlot::setLogarithmic(bool on) {
 }
 
 double TimeSeriesPlot::logFloor() const {
-  // Non-positive values cannot be drawn on a log axis: show them at a tenth of the smallest
-  // positive value (a converged RMS error of exactly 0 then sits at the bottom, visibly).
+  // Non-positive values cannot be drawn on a log axis: show them at the bottom of the autoscaled axis
+  // (a converged RMS error of exactly 0 then sits at the bottom, visibly). That is the decade below the
+  // smallest positive value, but no more than kLogDecades below the largest's decade.
   double smallest = std::numeric_limits<double>::infinity();
+  double largest = 0.0;
   for (const Trace& t : traces_)
     for (const QPointF& p : t.data)
-      if (p.y() > 0.0) smallest = std::min(smallest, p.y());
-  return std::isfinite(smallest) ? smallest / 10.0 : 1e-12;
+      if (p.y() > 0.0 && std::isfinite(p.y()))
+        smallest = std::min(smallest, p.y()), largest = std::max(largest, p.y());
+  if (!std::isfinite(smallest)) return 1e-12;
+  const double top = std::pow(10.0, std::ceil(std::log10(largest)));
+  return std::max(std::pow(10.0, std::floor(std::log10(smallest))), top * std::pow(10.0, -kLogDecades));
 }
 
 QVector<QPointF> TimeSeriesPlot::forDisplay(const QVector<QPointF>& data) const {
@@ -341,9 +372,11 @@ void TimeSeriesPlot::applyAutoscale() {
   if (!(xMax > 0.0)) xMax = 1.0;
   xAxis_->setRange(0.0, xMax);
   if (logarithmic_) {
-    if (!std::isfinite(yMin)) yMin = 1e-6, yMax = 1.0;
-    const double lo = std::pow(10.0, std::floor(std::log10(yMin)));
-    double hi = std::pow(10.0, std::ceil(std::log10(yMax)));
+    double lo = 1e-6, hi = 1.0;
+    if (std::isfinite(yMin)) {
+      lo = logFloor();
+      hi = std::pow(10.0, std::ceil(std::log10(yMax)));
+    }
     if (hi <= lo) hi = lo * 10.0;
     static_cast<QLogValueAxis*>(yAxis_)->setRange(lo, hi);
   } else {
@@ -352,13 +385,53 @@ void TimeSeriesPlot::applyAutoscale() {
     if (yMin > 0.0) yMin = 0.0;
     double pad = 0.05 * (yMax - yMin);
     if (!(pad > 0.0)) pad = std::max(std::abs(yMax) * 0.1, 1e-12);
-    auto* axis = static_cast<QValueAxis*>(yAxis_);
-    axis->setRange(yMin < 0.0 ? yMin - pad : yMin, yMax + pad);
-    axis->applyNiceNumbers();
-    axis->setLabelFormat(QStringLiteral("%.3g"));
+    static_cast<QValueAxis*>(yAxis_)->setRange(yMin < 0.0 ? yMin - pad : yMin, yMax + pad);
   }
 }
 
+void TimeSeriesPlot::keepTicksNice(QValueAxis* axis, double pixelsPerTick) {
+  // On minChanged and maxChanged, not rangeChanged: Qt lays the ticks out between the two, and an
+  // interval left from a range 1e12 times smaller (all forces 0 at t = 0, then a series attached with
+  // the default range) makes 1e12 ticks. Each end is the new one when its signal comes.
+  const auto update = [this, axis, pixelsPerTick] { updateValueTicks(axis, pixelsPerTick); };
+  connect(axis, &QValueAxis::minChanged, this, update);
+  connect(axis, &QValueAxis::maxChanged, this, update);
+}
+
+void TimeSeriesPlot::updateValueTicks(QValueAxis* axis, double pixelsPerTick) {
+  const double span = axis->max() - axis->min();
+  if (!(span > 0.0) || !std::isfinite(span)) return;
+  const bool horizontal = axis->orientation() == Qt::Horizontal;
+  double pixels = horizontal ? chart()->plotArea().width() : chart()->plotArea().height();
+  if (!(pixels > 0.0)) pixels = horizontal ? 400.0 : 200.0;  // before the first layout
+  const double step = niceStep(span, pixels / pixelsPerTick);
+  // Ticks at multiples of step counted from 0, so 0 is one of them whenever it is in range.
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0.0);
+  axis->setTickInterval(step);
+  axis->setLabelFormat(tickLabelFormat(step, std::max(std::abs(axis->min()), std::abs(axis->max()))));
+}
+
+void TimeSeriesPlot::updateLogTicks() {
+  auto* axis = qobject_cast<QLogValueAxis*>(yAxis_);
+  if (!axis || !(axis->min() > 0.0) || !(axis->max() > axis->min())) return;
+  // A label at every decade only while they fit: otherwise every 2nd, 3rd, ... decade, which is a
+  // QLogValueAxis with base 100, 1000, ... (it ticks at the base's integer powers).
+  const double decades = std::log10(axis->max() / axis->min());
+  double pixels = chart()->plotArea().height();
+  if (!(pixels > 0.0)) pixels = 200.0;
+  const double maxIntervals = std::max(1.0, pixels / kPixelsPerYTick);
+  int decadesPerTick = 1;
+  for (const int d : {1, 2, 3, 4, 5, 6, 10, 20, 50, 100}) {
+    decadesPerTick = d;
+    if (decades / d <= maxIntervals) break;
+  }
+  const double base = std::pow(10.0, decadesPerTick);
+  if (axis->base() != base) axis->setBase(base);
+  // The 2..9 lines in a decade only where they stay a few pixels apart.
+  const int minor = decadesPerTick == 1 && pixels / std::max(decades, 1.0) >= 60.0 ? 8 : 0;
+  if (axis->minorTickCount() != minor) axis->setMinorTickCount(minor);
+}
 void TimeSeriesPlot::autoscale() {
   autoscale_ = true;
   refreshNow();
@@ -530,6 +603,12 @@ void TimeSeriesPlot::contextMenuEvent(QContextMenuEvent* event) {
 void TimeSeriesPlot::resizeEvent(QResizeEvent* event) {
   QChartView::resizeEvent(event);
   scheduleRefresh();  // the decimation follows the plot's width
+  // The tick spacing follows the plot's size.
+  updateValueTicks(xAxis_, kPixelsPerXTick);
+  if (auto* axis = qobject_cast<QValueAxis*>(yAxis_))
+    updateValueTicks(axis, kPixelsPerYTick);
+  else
+    updateLogTicks();
 }
 
 void TimeSeriesPlot::drawForeground(QPainter* painter, const QRectF& rect) {

@@ -65,6 +65,10 @@ public:
   /// The time (s) under the mouse while the read-out box and its dashed line are shown.
   std::optional<double> hoverTime() const { return hoverTime_; }
 
+  /// The lowest a log axis goes, relative to the top of its data: below that the RMS error is rounding
+  /// (the default run's reaches 1e-34 m), and 32 decades leave no room for a label.
+  static constexpr double kLogDecades = 12.0;
+
   bool savePng(const QString& path, double scale = 2.0);
   bool saveSvg(const QString& path);
   bool savePdf(const QString& path);
@@ -115,6 +119,10 @@ private:
   QVector<QPointF> forDisplay(const QVector<QPointF>& data) const;
   void applyAutoscale();
   double logFloor() const;
+  /// The axes' tick spacing and label format for their range and the plot's size.
+  void keepTicksNice(QValueAxis* axis, double pixelsPerTick);
+  void updateValueTicks(QValueAxis* axis, double pixelsPerTick);
+  void updateLogTicks();
   /// Hides the read-out box: the mouse is gone (left, a menu or dialog took it, the plot hid).
   void clearHover();
   QStringList readoutParts(double t) const;

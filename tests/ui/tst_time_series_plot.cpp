@@ -44,6 +44,27 @@ void moveMouse(TimeSeriesPlot& plot, const QPoint& at) {
   QApplication::sendEvent(plot.viewport(), &move);
 }
 
+// The texts Qt Charts cut to fit ("#1 36 act. e..."), among the visible labels under `under` (the whole
+// chart when null).
+QStringList elidedLabels(TimeSeriesPlot& plot, const QGraphicsItem* under = nullptr) {
+  QStringList cut;
+  for (QGraphicsItem* item : plot.scene()->items()) {
+    auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+    if (!text || !text->isVisible()) continue;
+    if (under && !under->isAncestorOf(text)) continue;
+    // Qt Charts cuts with "...".
+    const QString shown = text->toPlainText();
+    if (shown.contains(QChar(0x2026)) || shown.contains(QStringLiteral("..."))) cut << shown;
+  }
+  return cut;
+}
+
+bool isNiceStep(double step) {
+  const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
+  return std::abs(mantissa - 1.0) < 1e-9 || std::abs(mantissa - 2.0) < 1e-9 ||
+         std::abs(mantissa - 5.0) < 1e-9;
+}
+
 // A plot the size of the RMS plot in a 1260 x 810 window.
 class ShownPlot {
 public:
@@ -145,6 +166,108 @@ private slots:
     const QString hovered = readout.last().first().toString();
     QVERIFY2(!hovered.contains(QStringLiteral("this run")), qPrintable(hovered));
     QVERIFY2(hovered.contains(QStringLiteral("#1 12 act. ellipse: RMS error = ")), qPrintable(hovered));
+  }
+
+  // Bug: the log RMS axis over 32 decades (the error reaches 1e-34 m and 0) showed "\u2026" for every label
+  // and a dense grey grid, also at 11 decades.
+  void theLogAxisShowsAFewReadableDecades() {
+    for (const double smallest : {1e-34, 1e-13}) {
+      ShownPlot shown;
+      QVERIFY(shown.ok);
+      TimeSeriesPlot& plot = shown.plot;
+      QVector<QPointF> data;
+      // 6e-3 m down to `smallest`, then exactly 0 (converged), over 60 s.
+      const double rate = std::log(6e-3 / smallest) / 50.0;
+      for (int i = 0; i <= 6000; ++i) {
+        const double t = 0.01 * i;
+        data.push_back({t, t <= 50.0 ? 6e-3 * std::exp(-rate * t) : 0.0});
+      }
+      plot.setTrace(QStringLiteral("rms"), QStringLiteral("RMS error"), Qt::blue, data);
+      plot.setLogarithmic(true);
+      plot.refreshNow();
+      QTest::qWait(0);
+      auto* axis = qobject_cast<QLogValueAxis*>(plot.chart()->axes(Qt::Vertical).value(0));
+      QVERIFY(axis);
+      QCOMPARE(axis->max(), 1e-2);
+      const double decades = std::log10(axis->max() / axis->min());
+      QVERIFY2(decades <= TimeSeriesPlot::kLogDecades + 1e-9, qPrintable(QString::number(decades)));
+      QVERIFY(decades >= 10.0);  // still shows how far the error fell
+      QCOMPARE(axis->labelFormat(), QStringLiteral("%.0e"));
+      // Labels at least 24 px apart (twice their height), and so few grid lines.
+      const double labels = decades / std::log10(axis->base()) + 1.0;
+      QVERIFY2(labels <= plot.chart()->plotArea().height() / 24.0 + 1.0, qPrintable(QString::number(labels)));
+      QVERIFY2(labels >= 3.0, qPrintable(QStringLiteral("%1 labels, %2 decades, %3 px")
+                                             .arg(labels)
+                                             .arg(decades)
+                                             .arg(plot.chart()->plotArea().height())));
+      QCOMPARE(axis->minorTickCount(), 0);
+      QVERIFY2(elidedLabels(plot).isEmpty(), qPrintable(elidedLabels(plot).join(QStringLiteral(" | "))));
+      // The export draws the same axis.
+      const double bottom = axis->min();
+      const double base = axis->base();
+      QTemporaryDir dir;
+      QVERIFY(plot.savePng(dir.filePath(QStringLiteral("rms.png"))));
+      QCOMPARE(axis->min(), bottom);
+      QCOMPARE(axis->base(), base);
+      QVERIFY(elidedLabels(plot).isEmpty());
+    }
+  }
+
+  // Bug: the |F| plot with pick-and-place overlays had y ticks at -10, 5, 20, 35, 50 (no 0), and after
+  // "Clear earlier runs" the x ticks fell at 3.94, 7.87, 11.8, 15.7.
+  void ticksFallOnNiceNumbersAndZero() {
+    ShownPlot shown(false);
+    QVERIFY(shown.ok);
+    TimeSeriesPlot& plot = shown.plot;
+    QVector<QPointF> force;
+    for (int i = 0; i <= 1575; ++i) force.push_back({0.01 * i, -7.3 + 55.0 * std::sin(i * 0.002)});
+    plot.setTrace(QStringLiteral("force:0"), QStringLiteral("normal 0"), Qt::red, force);
+    plot.refreshNow();
+    for (QValueAxis* axis : {qobject_cast<QValueAxis*>(plot.chart()->axes(Qt::Horizontal).value(0)),
+                             qobject_cast<QValueAxis*>(plot.chart()->axes(Qt::Vertical).value(0))}) {
+      QVERIFY(axis);
+      QCOMPARE(axis->tickType(), QValueAxis::TicksDynamic);
+      QCOMPARE(axis->tickAnchor(), 0.0);
+      QVERIFY2(isNiceStep(axis->tickInterval()), qPrintable(QString::number(axis->tickInterval())));
+      QVERIFY(axis->min() <= 0.0 && axis->max() > 0.0);  // so 0 is a tick
+      const int ticks = int(std::floor(axis->max() / axis->tickInterval()) -
+                            std::ceil(axis->min() / axis->tickInterval())) +
+                        1;
+      QVERIFY2(ticks >= 3 && ticks <= 12, qPrintable(QStringLiteral("%1 ticks over %2..%3, %4 px")
+                                                         .arg(ticks)
+                                                         .arg(axis->min())
+                                                         .arg(axis->max())
+                                                         .arg(plot.chart()->plotArea().height())));
+      // Every tick's label is its value, whole: 0 is "0", 20 is "20", not 2e+01.
+      for (int k = int(std::ceil(axis->min() / axis->tickInterval()));
+           k * axis->tickInterval() <= axis->max(); ++k) {
+        const double value = k * axis->tickInterval();
+        const QString label = QString::asprintf(axis->labelFormat().toLatin1().constData(), value);
+        QCOMPARE(label.toDouble(), std::abs(value) < 1e-12 ? 0.0 : value);
+        QVERIFY2(!label.contains(QLatin1Char('e')), qPrintable(label));
+      }
+    }
+    auto* y = qobject_cast<QValueAxis*>(plot.chart()->axes(Qt::Vertical).value(0));
+    // The x range ends where the data do.
+    QCOMPARE(plot.xRange().second, 15.75);
+
+    // All forces 0 (the first sample of a run): a range of 1e-12 N, ticks 2e-13 apart. A trace added then
+    // attaches with a range of about 1: the ticks must follow at once, not 1e12 of them be laid out.
+    plot.clearTraces();
+    plot.setTrace(QStringLiteral("force:0"), QStringLiteral("Fn 0"), Qt::red, {QPointF(0.0, 0.0)});
+    plot.refreshNow();
+    QVERIFY(y->max() - y->min() < 1e-9);
+    plot.setTrace(QStringLiteral("force:1"), QStringLiteral("Fn 1"), Qt::red, {});
+    plot.setTrace(QStringLiteral("force:2"), QStringLiteral("Fn 2"), Qt::red, decay(0.0, 5.0, 3.0, 1.0));
+    plot.refreshNow();
+    QVERIFY((y->max() - y->min()) / y->tickInterval() < 20.0);
+
+    // Small values (areas in m^2) get labels such as 2e-05.
+    plot.setTrace(QStringLiteral("force:0"), QStringLiteral("area"), Qt::red, decay(0.0, 15.0, 1.3e-5, 0.2));
+    plot.refreshNow();
+    QVERIFY(isNiceStep(y->tickInterval()));
+    QCOMPARE(QString::asprintf(y->labelFormat().toLatin1().constData(), 2.0 * y->tickInterval()),
+             QString::number(2.0 * y->tickInterval(), 'g', 6));
   }
 };
 
