@@ -143,7 +143,8 @@ void PlotsPanel::update(const std::vector<Sample>& samples) {
   if (const bool fingers = !samples.back().fingers.empty(); fingers != fingerForces_) {
     fingerForces_ = fingers;
     componentBox_->setEnabled(!fingers);  // a finger's forces are its normal and tangential ones
-    forces_->chart()->setTitle(fingers ? tr("Finger forces: normal and tangential") : tr("Contact forces"));
+    forces_->chart()->setTitle(fingers ? tr("Finger forces: normal Fn and tangential Ft")
+                                       : tr("Contact forces"));
     // Pick and place measures its error over every boundary node (core/pick_and_place.h).
     rms_->chart()->setTitle(fingers ? tr("RMS shape error over the boundary nodes") : shapingRmsTitle());
     rebuildForces(
@@ -188,11 +189,13 @@ void PlotsPanel::rebuildForces(const std::vector<Sample>& samples) {
   for (std::size_t i = 0; i < picked_.size(); ++i) {
     const int c = picked_[i];
     const QColor color = pickColor(static_cast<int>(i));
-    if (fingerForces_) {  // numbered from 0, as in grasp.csv and the engine's messages
-      forces_->setTrace(fingerForceKey(c, FingerForce::Normal), tr("normal %1").arg(c), color,
+    // Numbered from 0, as in grasp.csv and the engine's messages. Short names (the title says what Fn and
+    // Ft are): six entries of the current run and the earlier runs' must fit in one legend line.
+    if (fingerForces_) {
+      forces_->setTrace(fingerForceKey(c, FingerForce::Normal), tr("Fn %1").arg(c), color,
                         fingerForceSeries(samples, c, FingerForce::Normal, 0));
-      forces_->setTrace(fingerForceKey(c, FingerForce::Tangential), tr("tangential %1").arg(c),
-                        color.lighter(150), fingerForceSeries(samples, c, FingerForce::Tangential, 0));
+      forces_->setTrace(fingerForceKey(c, FingerForce::Tangential), tr("Ft %1").arg(c), color.lighter(150),
+                        fingerForceSeries(samples, c, FingerForce::Tangential, 0));
     } else {
       forces_->setTrace(forceKey(c), contactName(c), color, forceSeries(samples, c, component_, 0));
     }

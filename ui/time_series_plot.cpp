@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QContextMenuEvent>
 #include <QGuiApplication>
+#include <QLegend>
 #include <QLegendMarker>
 #include <QLogValueAxis>
 #include <QMenu>
@@ -195,6 +196,7 @@ void TimeSeriesPlot::archiveTraces(const QString& runLabel) {
   for (Trace& t : traces_) {
     if (t.archived || t.data.isEmpty()) continue;
     t.archived = true;
+    t.run = runLabel;
     t.name = runLabel + QStringLiteral(": ") + t.name;
     t.series->setName(t.name);
     // Several traces of one run (forces at several contacts): one colour, lighter for each further
@@ -216,14 +218,11 @@ void TimeSeriesPlot::archiveTraces(const QString& runLabel) {
   // Keep the newest kMaxArchivedRuns runs: drop the oldest archived series beyond that.
   QStringList labels;
   for (const Trace& t : traces_)
-    if (t.archived) {
-      const QString label = t.name.section(QStringLiteral(": "), 0, 0);
-      if (!labels.contains(label)) labels << label;
-    }
+    if (t.archived && !labels.contains(t.run)) labels << t.run;
   while (labels.size() > kMaxArchivedRuns) {
     const QString oldest = labels.takeFirst();
     for (auto it = traces_.begin(); it != traces_.end();) {
-      if (it->archived && it->name.section(QStringLiteral(": "), 0, 0) == oldest) {
+      if (it->archived && it->run == oldest) {
         chart()->removeSeries(it->series);
         delete it->series;
         it = traces_.erase(it);
@@ -353,6 +352,7 @@ void TimeSeriesPlot::refreshNow() {
   refreshPending_ = false;
   if (autoscale_) applyAutoscale();
   for (Trace& t : traces_) refreshSeries(t, fullResolution_);
+  fitLegend();
   viewport()->update();
 }
 
@@ -432,6 +432,45 @@ void TimeSeriesPlot::updateLogTicks() {
   const int minor = decadesPerTick == 1 && pixels / std::max(decades, 1.0) >= 60.0 ? 8 : 0;
   if (axis->minorTickCount() != minor) axis->setMinorTickCount(minor);
 }
+
+void TimeSeriesPlot::fitLegend() {
+  QLegend* legend = chart()->legend();
+  const QFontMetricsF metrics(legend->font());
+  // What Qt's legend gives an entry: the coloured square, spacing and margins round the label.
+  const auto entryWidth = [&](const QString& label) {
+    return metrics.horizontalAdvance(label) + 2.5 * metrics.height() + 8.0;
+  };
+  double current = 0.0;
+  struct Run {
+    QLegendMarker* marker;
+    QString full, brief;
+  };
+  std::vector<Run> runs;
+  QStringList tip;
+  for (const Trace& t : traces_) {
+    if (!t.archived) {
+      current += entryWidth(t.name);
+      tip << t.name;
+      continue;
+    }
+    const auto markers = legend->markers(t.series);
+    if (markers.isEmpty() ||
+        std::any_of(runs.begin(), runs.end(), [&](const Run& r) { return r.full == t.run; }))
+      continue;
+    runs.push_back({markers.first(), t.run, t.run.section(QLatin1Char(' '), 0, 0)});
+    tip << tr("%1 (dashed)").arg(t.run);
+  }
+  const double available = chart()->size().width() - 16.0;  // the chart's and legend's margins
+  double full = current, brief = current;
+  for (const Run& r : runs) full += entryWidth(r.full), brief += entryWidth(r.brief);
+  for (const Run& r : runs) {
+    r.marker->setLabel(full <= available ? r.full : r.brief);
+    r.marker->setVisible(brief <= available);
+  }
+  // Shown over the legend: every entry's whole name, also when the legend had to shorten them.
+  legend->setToolTip(runs.empty() ? QString() : tip.join(QLatin1Char('\n')));
+}
+
 void TimeSeriesPlot::autoscale() {
   autoscale_ = true;
   refreshNow();
@@ -602,7 +641,7 @@ void TimeSeriesPlot::contextMenuEvent(QContextMenuEvent* event) {
 
 void TimeSeriesPlot::resizeEvent(QResizeEvent* event) {
   QChartView::resizeEvent(event);
-  scheduleRefresh();  // the decimation follows the plot's width
+  scheduleRefresh();  // the decimation and the legend follow the plot's width
   // The tick spacing follows the plot's size.
   updateValueTicks(xAxis_, kPixelsPerXTick);
   if (auto* axis = qobject_cast<QValueAxis*>(yAxis_))

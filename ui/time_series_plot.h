@@ -4,7 +4,8 @@
 // Shift+left drag), wheel zoom about the cursor, autoscale (double-click, A key, context menu), a
 // hover read-out, a cursor line that follows the replay and Ctrl+click to seek the replay. Each trace keeps
 // its full data; what is displayed is decimated to the plot's width (series_decimation.h), exports use the
-// full data.
+// full data. Ticks fall on 1, 2 or 5 x 10^k (and on 0); a log axis shows at most kLogDecades decades
+// below its top; the legend shortens or hides the earlier runs' entries before a current one is cut.
 #include <QChartView>
 #include <QLineSeries>
 #include <QPointF>
@@ -103,6 +104,7 @@ private:
     QLineSeries* series = nullptr;
     QVector<QPointF> data;  // full resolution
     bool archived = false;
+    QString run;  // the earlier run's label ("#1 36 act. ellipse"); empty for the current run
     // What the displayed series was made from; an unchanged key skips the decimation.
     struct Key {
       qsizetype size = -1;
@@ -123,6 +125,8 @@ private:
   void keepTicksNice(QValueAxis* axis, double pixelsPerTick);
   void updateValueTicks(QValueAxis* axis, double pixelsPerTick);
   void updateLogTicks();
+  /// Shortens, then hides the earlier runs' legend entries when the legend cannot hold them whole.
+  void fitLegend();
   /// Hides the read-out box: the mouse is gone (left, a menu or dialog took it, the plot hid).
   void clearHover();
   QStringList readoutParts(double t) const;

@@ -269,6 +269,48 @@ private slots:
     QCOMPARE(QString::asprintf(y->labelFormat().toLatin1().constData(), 2.0 * y->tickInterval()),
              QString::number(2.0 * y->tickInterval(), 'g', 6));
   }
+
+  // Bug: with earlier runs kept the legends cut their labels ("#1 36 act. e\u2026", "nor\u2026", "|F| at
+  // \u2026").
+  void legendsKeepTheCurrentRunsLabelsWhole() {
+    ShownPlot shown(false, QSize(460, 240));
+    QVERIFY(shown.ok);
+    TimeSeriesPlot& plot = shown.plot;
+    const QStringList current = {QStringLiteral("|F| at 0\u00b0"), QStringLiteral("|F| at 50\u00b0"),
+                                 QStringLiteral("|F| at 90\u00b0")};
+    QStringList runs;
+    for (int run = 1; run <= 4; ++run) {
+      for (int c = 0; c < 3; ++c)
+        plot.setTrace(QStringLiteral("force:%1").arg(c), current[c], Qt::red,
+                      decay(0.0, 10.0, 10.0 * run, 0.1));
+      runs << QStringLiteral("#%1 36 act. ellipse robust").arg(run);
+      plot.archiveTraces(runs.last());
+    }
+    for (int c = 0; c < 3; ++c)
+      plot.setTrace(QStringLiteral("force:%1").arg(c), current[c], Qt::red, decay(0.0, 5.0, 50.0, 0.1));
+    plot.refreshNow();
+    QTest::qWait(0);
+    QLegend* legend = plot.chart()->legend();
+    QVERIFY2(elidedLabels(plot, legend).isEmpty(),
+             qPrintable(elidedLabels(plot, legend).join(QStringLiteral(" | "))));
+    QStringList shownLabels;
+    for (QLegendMarker* marker : legend->markers())
+      if (marker->isVisible()) shownLabels << marker->label();
+    for (const QString& name : current)
+      QVERIFY2(shownLabels.contains(name), qPrintable(shownLabels.join(", ")));
+    // Every earlier run's whole name is in the legend's tooltip.
+    for (const QString& run : runs) QVERIFY2(legend->toolTip().contains(run), qPrintable(legend->toolTip()));
+
+    // A wide plot has room for the whole names.
+    plot.resize(1400, 240);
+    plot.refreshNow();
+    QTest::qWait(0);
+    QVERIFY(elidedLabels(plot, legend).isEmpty());
+    shownLabels.clear();
+    for (QLegendMarker* marker : legend->markers())
+      if (marker->isVisible()) shownLabels << marker->label();
+    for (const QString& run : runs) QVERIFY2(shownLabels.contains(run), qPrintable(shownLabels.join(", ")));
+  }
 };
 
 QTEST_MAIN(TimeSeriesPlotTest)
