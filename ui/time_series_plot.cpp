@@ -490,7 +490,14 @@ QStringList TimeSeriesPlot::readoutParts(double t) const {
   // of one sample, a few pixels: a run reset to t = 0 has no value at 30 s.
   const double plotWidth = chart()->plotArea().width();
   const double pixel = plotWidth > 0.0 ? (xAxis_->max() - xAxis_->min()) / plotWidth : 0.0;
-  for (const Trace& trace : traces_) {
+  // The current run first: the box may have room for only a few lines.
+  std::vector<const Trace*> order;
+  for (const Trace& trace : traces_)
+    if (!trace.archived) order.push_back(&trace);
+  for (const Trace& trace : traces_)
+    if (trace.archived) order.push_back(&trace);
+  for (const Trace* shown : order) {
+    const Trace& trace = *shown;
     if (trace.data.isEmpty()) continue;
     auto it = std::lower_bound(trace.data.begin(), trace.data.end(), t,
                                [](const QPointF& p, double x) { return p.x() < x; });

@@ -157,6 +157,9 @@ private slots:
     const QString at0 = plot.readoutAt(0.0);
     QVERIFY2(at0.contains(QStringLiteral("12 act. ellipse (this run) = 6.192e-03")), qPrintable(at0));
     QVERIFY2(at0.contains(QStringLiteral("#1 12 act. ellipse")), qPrintable(at0));
+    // The current run comes first (the box may have room for a few lines only).
+    QVERIFY2(at0.indexOf(QStringLiteral("this run")) < at0.indexOf(QStringLiteral("#1 12 act.")),
+             qPrintable(at0));
     QCOMPARE(plot.readoutAt(61.0), QStringLiteral("t = 61.000 s"));
 
     // What the mouse shows (and the status bar gets) is the same.
