@@ -20,11 +20,12 @@ int RunControls::positionForSpeed(double speed) {
   return std::clamp(static_cast<int>(std::lround(40.0 + 20.0 * std::log10(speed))), 0, kFastest - 1);
 }
 
-QString RunControls::speedText(double speed) {
-  if (!(speed > 0.0)) return tr("fastest");
-  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(speed))));
-  return QStringLiteral("%1\u00d7").arg(speed, 0, 'f', decimals);
+QString RunControls::factorText(double factor) {
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(factor))));
+  return QStringLiteral("%1\u00d7").arg(factor, 0, 'f', decimals);
 }
+
+QString RunControls::speedText(double speed) { return speed > 0.0 ? factorText(speed) : tr("fastest"); }
 
 RunControls::RunControls(SimulationController* controller, QWidget* parent)
     : QWidget(parent), controller_(controller) {
@@ -112,7 +113,7 @@ void RunControls::refresh() {
   time_->setText(
       tr("t = %1 s / %2 s").arg(controller_->time(), 0, 'f', 2).arg(controller_->endTime(), 0, 'g', 4));
   factor_->setText(controller_->realTimeFactor() > 0.0
-                       ? tr("RTF %1\u00d7").arg(controller_->realTimeFactor(), 0, 'g', 3)
+                       ? tr("RTF %1").arg(factorText(controller_->realTimeFactor()))
                        : tr("RTF \u2013"));
   QString status;
   switch (state) {

@@ -27,7 +27,9 @@ public:
   /// Slider position <-> speed factor (simulated s per wall s; 0 = as fast as possible).
   static double speedForPosition(int position);
   static int positionForSpeed(double speed);
-  /// The speed label: "fastest" for 0, else two significant digits written out ("0.032×", "3.2×", "316×").
+  /// A speed or real-time factor, > 0: two significant digits written out ("0.032×", "3.2×", "316×").
+  static QString factorText(double factor);
+  /// The speed label: "fastest" for 0, else factorText.
   static QString speedText(double speed);
   static constexpr int kFastest = 100;
 

@@ -31,6 +31,7 @@ private slots:
     QCOMPARE(RunControls::speedText(RunControls::speedForPosition(50)), QStringLiteral("3.2\u00d7"));
     QCOMPARE(RunControls::speedText(1.0), QStringLiteral("1.0\u00d7"));
     QCOMPARE(RunControls::speedText(RunControls::speedForPosition(10)), QStringLiteral("0.032\u00d7"));
+    QCOMPARE(RunControls::factorText(1850.4), QStringLiteral("1850\u00d7"));  // the RTF label's, not 1.85e+03
   }
 
   void loadThenRunToMirrorsTheEngine() {
