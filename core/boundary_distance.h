@@ -14,9 +14,12 @@ namespace rheo {
 /// concave part, the distance along the polygon has one minimum per side. So a point's walk is trusted
 /// only within a distance of where the point was last certified. A certificate, at the point's place,
 /// takes the walk's minimum d and its basin (the segments on either side up to a rise of `reach_`, or to
-/// where the distance falls again) and finds R, the distance of the nearest segment outside the basin
-/// (all segments are searched when R < d). While the point stays within (R - d) / 2 of that place, no
-/// segment outside the basin can come closer than the basin's best.
+/// where the distance falls again, or to a turn of the polygon of 0.5 rad) and finds R, the distance of the
+/// nearest segment outside the basin (all segments are searched when R < d). While the point stays within
+/// (R - d) / 2 of that place, no segment outside the basin can come closer than the basin's best. The
+/// turn limit keeps a basin to a nearly straight piece of the polygon, on which a nearby point's distance
+/// has one minimum: a basin through a corner (a point beyond the corner's side sees the corner as the
+/// closest point of the far side) let a second minimum appear on the far side as the point moved.
 class BoundaryDistance {
 public:
   using Vec2 = Eigen::Vector2d;
@@ -46,6 +49,12 @@ public:
     Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300), high = -low;
     for (const Vec2& v : polygon) low = low.cwiseMin(v), high = high.cwiseMax(v);
     reach_ = n_ == 0 ? 0.0 : 0.05 * (high - low).norm();
+    // The turn at each vertex v, between segments v - 1 and v, rad.
+    for (int v = 0; v < n_; ++v) {
+      const Vec2 in = polygon[static_cast<size_t>(v)] - polygon[static_cast<size_t>((v - 1 + n_) % n_)];
+      const Vec2 out = polygon[static_cast<size_t>((v + 1) % n_)] - polygon[static_cast<size_t>(v)];
+      turn_.push_back(std::abs(std::atan2(in.x() * out.y() - in.y() * out.x(), in.dot(out))));
+    }
   }
   double meanDistance(const std::vector<Vec2>& points) {
     squared_.resize(points.size());
@@ -182,16 +191,20 @@ private:
     const double d = std::sqrt(best);
     const double cap = (d + reach_) * (d + reach_);
     int forward = 0, backward = 0;  // segments of the basin after and before the minimum
+    double turned = 0.0;            // rad, the polygon's turning from the minimum on
     for (double previous = best; forward + backward < n - 1; ++forward) {
-      const int s = segment + forward + 1;
-      const double next = segmentSquaredDistance(px, py, s >= n ? s - n : s);
-      if (next < previous || next >= cap) break;
+      const int s = segment + forward + 1 >= n ? segment + forward + 1 - n : segment + forward + 1;
+      turned += turn_[static_cast<size_t>(s)];  // at vertex s, where segment s begins
+      const double next = segmentSquaredDistance(px, py, s);
+      if (next < previous || next >= cap || turned > kMaxBasinTurn) break;
       previous = next;
     }
+    turned = 0.0;
     for (double previous = best; forward + backward < n - 1; ++backward) {
-      const int s = segment - backward - 1;
-      const double next = segmentSquaredDistance(px, py, s < 0 ? s + n : s);
-      if (next < previous || next >= cap) break;
+      const int s = segment - backward - 1 < 0 ? segment - backward - 1 + n : segment - backward - 1;
+      turned += turn_[static_cast<size_t>(s + 1 == n ? 0 : s + 1)];  // at vertex s + 1, where segment s ends
+      const double next = segmentSquaredDistance(px, py, s);
+      if (next < previous || next >= cap || turned > kMaxBasinTurn) break;
       previous = next;
     }
     const int first = segment - backward < 0 ? segment - backward + n : segment - backward;
@@ -243,6 +256,8 @@ private:
   std::vector<double> inverseLengthSquared_;  // 1/m^2
   // m, how far above its best a certificate follows the basin: 5 % of the polygon's size.
   double reach_ = 0.0;
+  static constexpr double kMaxBasinTurn = 0.5;  // rad, how far the polygon may turn within a basin
+  std::vector<double> turn_;                    // rad, |turn| at each vertex
   std::vector<Track> cache_;
   long certificates_ = 0;
   std::vector<double> squared_;  // meanDistance()'s scratch

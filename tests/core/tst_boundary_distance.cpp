@@ -77,12 +77,18 @@ private slots:
   // the closest segment as the points drift, and a point is rarely certified again.
   void driftingPointsNearAConvexBoundary_data() {
     QTest::addColumn<int>("vertices");
-    QTest::newRow("4096-gon circle") << 4096;
-    QTest::newRow("square") << 4;
-    QTest::newRow("100-gon") << 100;
+    QTest::addColumn<int>("maxCertificates");  // of the 21 600 calls
+    // A point moves about 0.4 mm a call and is trusted for about half the reach (5 % of the polygon's
+    // size: 2.8 mm) on a smooth boundary: about one call in seven certifies.
+    QTest::newRow("4096-gon circle") << 4096 << 21600 / 5;
+    // A basin ends where the polygon turns by 0.5 rad: at each vertex of the square, every 6 of the
+    // 100-gon. Near a vertex the segment past it is as near as the vertex: certified at each call there.
+    QTest::newRow("square") << 4 << 21600 / 3;
+    QTest::newRow("100-gon") << 100 << 21600 / 3;
   }
   void driftingPointsNearAConvexBoundary() {
     QFETCH(int, vertices);
+    QFETCH(int, maxCertificates);
     const std::vector<Vec2> polygon = star(vertices, 0.0);
     BoundaryDistance distance(polygon);
     std::mt19937 rng(11);
@@ -101,9 +107,7 @@ private slots:
         p += Vec2(0.1 * g(rng), 0.1 * g(rng));
       }
     }
-    // A point moves about 0.4 mm a call and is trusted for about half the reach (5 % of the polygon's
-    // size: 2.8 mm): about one call in seven certifies, against all 21 600 for exact searches alone.
-    QVERIFY2(distance.certificates() < 21600 / 5, qPrintable(QString::number(distance.certificates())));
+    QVERIFY2(distance.certificates() < maxCertificates, qPrintable(QString::number(distance.certificates())));
   }
 
   // Inside a corner, or near a concave part, the distance along the polygon has a minimum on each side: a
