@@ -129,20 +129,24 @@ private slots:
   void driftingPointsInsideCornersAndNearConcaveParts() {
     QFETCH(std::vector<Vec2>, polygon);
     QFETCH(double, radius);
-    BoundaryDistance distance(polygon);
-    std::mt19937 rng(5);
-    std::normal_distribution<double> g(0.0, 0.001);
-    std::vector<Vec2> points;
-    for (int k = 0; k < 72; ++k) {
-      // Clustered about the four corner directions of the square (every 90 degrees), 0.5 mm apart.
-      const double phi = std::numbers::pi / 2 * (k % 4) + 0.0125 * (k / 4 - 9);
-      points.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
-    }
-    for (int round = 0; round < 400; ++round) {
-      const double fast = distance.meanDistance(points), plain = scanMean(polygon, points);
-      QVERIFY2(std::abs(fast - plain) <= 1e-15 + 1e-12 * plain,
-               qPrintable(QString("round %1: %2 vs %3").arg(round).arg(fast).arg(plain)));
-      for (Vec2& p : points) p += Vec2(0.1 * g(rng), 0.1 * g(rng));  // 0.1 mm a call
+    // Seeds 3 and 6 found basins through the square's corners (before basins ended at a turn).
+    for (const unsigned seed : {5u, 3u, 6u}) {
+      BoundaryDistance distance(polygon);
+      std::mt19937 rng(seed);
+      std::normal_distribution<double> g(0.0, 0.001);
+      std::vector<Vec2> points;
+      for (int k = 0; k < 72; ++k) {
+        // Clustered about the four corner directions of the square (every 90 degrees), 0.5 mm apart.
+        const double phi = std::numbers::pi / 2 * (k % 4) + 0.0125 * (k / 4 - 9);
+        points.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
+      }
+      for (int round = 0; round < 400; ++round) {
+        const double fast = distance.meanDistance(points), plain = scanMean(polygon, points);
+        QVERIFY2(
+            std::abs(fast - plain) <= 1e-15 + 1e-12 * plain,
+            qPrintable(QString("seed %1, round %2: %3 vs %4").arg(seed).arg(round).arg(fast).arg(plain)));
+        for (Vec2& p : points) p += Vec2(0.1 * g(rng), 0.1 * g(rng));  // 0.1 mm a call
+      }
     }
   }
 
