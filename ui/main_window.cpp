@@ -4,6 +4,7 @@
 #include "rheoshape/version.h"
 #include "ui/actuator_panel.h"
 #include "ui/autosave.h"
+#include "ui/field_undo.h"
 #include "ui/parameters_panel.h"
 #include "ui/plots_panel.h"
 #include "ui/recent_files.h"
@@ -19,10 +20,8 @@
 #include "ui/shape_presets.h"
 #include "ui/simulation_controller.h"
 #include "ui/time_series_plot.h"
-#include "ui/undo_keys.h"
 #include "ui/wheel_guard.h"
 
-#include <QAbstractSpinBox>
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -117,12 +116,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildMenus();
   wire();
   guardWheel(this);  // every panel's fields exist by now
-  routeUndoKeysToTheWindow(this);
-  // A value entered, or the focus moving on, ends an undo step: a field's arrows merge into one step,
-  // two values typed at different times do not (ScenarioDocument::endStep).
-  for (QAbstractSpinBox* box : findChildren<QAbstractSpinBox*>())
-    connect(box, &QAbstractSpinBox::editingFinished, document_, &ScenarioDocument::endStep);
-  connect(qApp, &QApplication::focusChanged, document_, &ScenarioDocument::endStep);
+  connectFieldsToUndo(this, document_);
   onScenarioChanged();
   updateTitle();
   // 1600 x 1000, or 90 % of a smaller screen's free area (a 1366 x 768 laptop); restoreSettings() then

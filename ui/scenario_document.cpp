@@ -15,7 +15,7 @@ ScenarioDocument::~ScenarioDocument() {
 
 void ScenarioDocument::edit(const Scenario& next, const QString& description, int mergeId) {
   // An "edit" that changes nothing (a kind chosen again, a drag that snapped back) is no step.
-  if (scenarioToJson(next) == scenarioToJson(scenario_)) return;
+  if (sameScenario(next, scenario_)) return;
   undoStack_.push(new ScenarioEditCommand(this, scenario_, next, description, mergeId, step_));
 }
 

@@ -22,7 +22,7 @@ bool ScenarioEditCommand::mergeWith(const QUndoCommand* other) {
   if (next->step_ != step_) return false;
   after_ = next->after_;
   // Stepped there and back (72 -> 20000 -> 72 nodes): no step at all, and the document clean again.
-  setObsolete(scenarioToJson(after_) == scenarioToJson(before_));
+  setObsolete(sameScenario(after_, before_));
   return true;
 }
 

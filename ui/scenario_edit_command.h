@@ -7,6 +7,11 @@
 
 namespace rheo::ui {
 
+/// True when the two write the same scenario file: an edit from one to the other changes nothing.
+inline bool sameScenario(const Scenario& a, const Scenario& b) {
+  return scenarioToJson(a) == scenarioToJson(b);
+}
+
 class ScenarioDocument;
 
 class ScenarioEditCommand : public QUndoCommand {

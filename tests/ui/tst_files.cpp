@@ -43,6 +43,16 @@ void write(const QString& path, const QByteArray& text) {
   QVERIFY(f.open(QIODevice::WriteOnly));
   f.write(text);
 }
+// Answers the next question the window asks the way a user would: finds the message box, keeps its text
+// in *question and presses button.
+void answerNextQuestion(QMessageBox::StandardButton button, QString* question) {
+  QTimer::singleShot(50, [button, question] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) return;
+    *question = box->text();
+    QTest::mouseClick(static_cast<QWidget*>(box->button(button)), Qt::LeftButton);
+  });
+}
 }  // namespace
 
 class FilesTest : public QObject {
@@ -190,23 +200,15 @@ private slots:
     edited.mesh.ringNodes = {2, 12};
     doc->edit(edited, QStringLiteral("rings"));
     QString question;
-    const auto answerWith = [&question](QMessageBox::StandardButton button) {
-      QTimer::singleShot(50, [button, &question] {
-        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-        if (!box) return;
-        question = box->text();
-        QTest::mouseClick(static_cast<QWidget*>(box->button(button)), Qt::LeftButton);
-      });
-    };
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("rings.json"));
-    answerWith(QMessageBox::Cancel);
+    answerNextQuestion(QMessageBox::Cancel, &question);
     QVERIFY(!w.saveTo(path));
     QVERIFY2(question.contains(QStringLiteral("object.mesh.ring_nodes[0]")), qPrintable(question));
     QVERIFY(!QFile::exists(path));
     QVERIFY(doc->isDirty());
     question.clear();
-    answerWith(QMessageBox::Save);
+    answerNextQuestion(QMessageBox::Save, &question);
     QVERIFY(w.saveTo(path));
     QVERIFY(!question.isEmpty());
     QVERIFY(!doc->isDirty());
@@ -274,31 +276,23 @@ private slots:
     Scenario edited = doc->scenario();
     edited.controller.kd = 77.0;
     doc->edit(edited, QStringLiteral("kd"));
-    // Answer the prompt the way a user would: find the message box and press a button.
-    const auto answerWith = [](QMessageBox::StandardButton button, bool* seen) {
-      QTimer::singleShot(50, [button, seen] {
-        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-        if (!box) return;
-        *seen = box->text().contains(QStringLiteral("unsaved"));
-        QTest::mouseClick(static_cast<QWidget*>(box->button(button)), Qt::LeftButton);
-      });
-    };
-    bool seen = false;
-    answerWith(QMessageBox::Cancel, &seen);
+    const QString unsaved = QStringLiteral("unsaved");
+    QString question;
+    answerNextQuestion(QMessageBox::Cancel, &question);
     w.newDocument();
-    QVERIFY(seen);
+    QVERIFY(question.contains(unsaved));
     QCOMPARE(doc->scenario().controller.kd, 77.0);  // cancelled: nothing lost
     QVERIFY(doc->isDirty());
-    seen = false;
-    answerWith(QMessageBox::Discard, &seen);
+    question.clear();
+    answerNextQuestion(QMessageBox::Discard, &question);
     w.newDocument();
-    QVERIFY(seen);
+    QVERIFY(question.contains(unsaved));
     QCOMPARE(doc->scenario().controller.kd, Scenario{}.controller.kd);
     QVERIFY(!doc->isDirty());
     // A clean document is replaced without a question.
-    seen = false;
+    question.clear();
     w.newDocument();
-    QVERIFY(!seen);
+    QVERIFY(!question.contains(unsaved));
   }
 
   void windowLayoutAndChoicesPersist() {

@@ -1,6 +1,9 @@
-#include "ui/undo_keys.h"
+#include "ui/field_undo.h"
+
+#include "ui/scenario_document.h"
 
 #include <QAbstractSpinBox>
+#include <QApplication>
 #include <QEvent>
 #include <QKeyEvent>
 #include <QWidget>
@@ -23,9 +26,13 @@ public:
 
 }  // namespace
 
-void routeUndoKeysToTheWindow(QWidget* root) {
+void connectFieldsToUndo(QWidget* root, ScenarioDocument* document) {
   auto* router = new UndoKeyRouter(root);
-  for (QAbstractSpinBox* box : root->findChildren<QAbstractSpinBox*>()) box->installEventFilter(router);
+  for (QAbstractSpinBox* box : root->findChildren<QAbstractSpinBox*>()) {
+    box->installEventFilter(router);
+    QObject::connect(box, &QAbstractSpinBox::editingFinished, document, &ScenarioDocument::endStep);
+  }
+  QObject::connect(qApp, &QApplication::focusChanged, document, &ScenarioDocument::endStep);
 }
 
 }  // namespace rheo::ui
