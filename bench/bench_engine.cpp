@@ -86,13 +86,18 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
   s.integrator.tEnd = tEnd;
   int nodes = 0;
   long steps = 0;
+  std::string statistics;
   for (auto _ : state) {
     rheo::Simulation sim(s, kBatch);
     nodes = sim.mesh().nodeCount();
     sim.run();
     steps = sim.steps();
+    statistics = sim.integratorStatistics();
     benchmark::DoNotOptimize(sim.recording().samples.back().rmsError);
   }
+  // CVODE's counters: the setups (each a factorisation of K) and the convergence failures that cost
+  // some of them are what grows with N besides the cost of one factorisation (docs/performance.md).
+  state.SetLabel(statistics);
   state.counters["nodes"] = nodes;
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["wall_per_sim_s"] =
