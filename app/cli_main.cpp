@@ -6,13 +6,17 @@
 #include "core/simulation.h"
 #include "rheoshape/version.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -56,6 +60,9 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   std::unique_ptr<rheo::Simulation> sim;
   try {
     sim = std::make_unique<rheo::Simulation>(scenario, rheo::SetupMode::Batch);  // no frames: none is written
+  } catch (const rheo::UnreachableError& e) {
+    std::cerr << path << ": " << e.what() << "\n";
+    return kRunFailed;
   } catch (const rheo::ScenarioError& e) {
     std::cerr << path << ": " << e.what() << "\n";
     return kBadInput;
@@ -72,6 +79,15 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
               << "\n";
     return kBadInput;
   }
+  // So is a folder this process cannot write into (read-only, another user's): a probe file, at once.
+  std::string probe = (fs::path(outDir) / ".rheoshape-probe-XXXXXX").string();
+  const int probeFd = ::mkstemp(probe.data());
+  if (probeFd < 0) {
+    std::cerr << "--out " << outDir << ": cannot write into the folder: " << std::strerror(errno) << "\n";
+    return kBadInput;
+  }
+  ::close(probeFd);
+  ::unlink(probe.c_str());
   const auto start = std::chrono::steady_clock::now();
   const rheo::RunStatus status = sim->run();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -143,6 +159,9 @@ int main(int argc, char** argv) {
       std::printf("%s: ok (%d nodes, %d elements, %zu actuators)\n", file.c_str(), sim.mesh().nodeCount(),
                   sim.mesh().elementCount(), sim.contacts().size());
       return kOk;
+    } catch (const rheo::UnreachableError& e) {
+      std::cerr << file << ": " << e.what() << "\n";
+      return kRunFailed;
     } catch (const rheo::ScenarioError& e) {
       std::cerr << file << ": " << e.what() << "\n";
       return kBadInput;

@@ -80,7 +80,12 @@ inline std::string element(const std::string& path, std::size_t index) {
 /// ("mesh"). Refusals name the field "file".
 inline std::string readFileLimited(const std::string& path, std::size_t limit, const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail("file", path + " is a folder, not a " + what + " file");
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::directory)
+    fail("file", path + " is a folder, not a " + what + " file");
+  // A pipe or a device would block or never end: only a plain file (or a link to one) is read.
+  if (!ec && type != std::filesystem::file_type::regular && type != std::filesystem::file_type::not_found)
+    fail("file", path + " is not a plain file (a pipe, a device or a socket), not a " + what + " file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("file", "cannot open " + path + ": " + std::strerror(errno));
   std::string text;

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -189,7 +190,9 @@ std::string summaryJson(const Simulation& sim, const RunInfo& info) {
   j["final_boundary_error_m"] = samples.empty() ? 0.0 : samples.back().boundaryError;
   j["desired_area_m2"] = sim.desiredArea();
   j["peak_force_N"] = peak;
-  return j.dump(2) + "\n";
+  // Invalid UTF-8 (a scenario name or file name from elsewhere) becomes U+FFFD rather than losing the
+  // summary.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::string& dir) {
@@ -197,23 +200,36 @@ void writeRunOutputs(const Simulation& sim, const RunInfo& info, const std::stri
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create folder " + dir + ": " + ec.message());
   const std::filesystem::path d(dir);
+  // The folder holds one run's files. The earlier run's go first (their summary before anything else),
+  // with any temporary file an earlier writing left when it was killed (writeFileAtomically's
+  // "<name>.tmp-XXXXXX"), and summary.json is written last: a writing cut short or failed leaves no
+  // summary, so nothing vouches for files of two runs (the four were replaced one by one).
+  const std::array<const char*, 5> names{"summary.json", "timeseries.csv", "forces.csv", "shapes.csv",
+                                         "grasp.csv"};
+  const auto removeEarlier = [](const std::filesystem::path& file) {
+    std::error_code removeError;
+    std::filesystem::remove(file, removeError);
+    if (removeError)
+      throw std::runtime_error("cannot remove the earlier run's " + file.string() + ": " +
+                               removeError.message());
+  };
+  removeEarlier(d / names[0]);  // first, whatever else cannot be removed
+  for (const auto& entry : std::filesystem::directory_iterator(d, ec)) {
+    const std::string file = entry.path().filename().string();
+    for (const std::string name : names)
+      if (file == name || (file.rfind(name + ".tmp-", 0) == 0 && file.size() == name.size() + 11))
+        removeEarlier(entry.path());
+  }
+  if (ec) throw std::runtime_error("cannot read folder " + dir + ": " + ec.message());
   const auto streamed = [&sim](std::string (*csv)(const Simulation&, const TextSink*)) {
     return [&sim, csv](const TextSink& write) { csv(sim, &write); };
   };
   writeFileAtomically((d / "timeseries.csv").string(), streamed(&timeseriesCsv));
   writeFileAtomically((d / "forces.csv").string(), streamed(&forcesCsv));
   writeFileAtomically((d / "shapes.csv").string(), shapesCsv(sim));
+  if (sim.scenario().type == ScenarioType::PickAndPlace)
+    writeFileAtomically((d / "grasp.csv").string(), streamed(&graspCsv));
   writeFileAtomically((d / "summary.json").string(), summaryJson(sim, info));
-  const std::filesystem::path grasp = d / "grasp.csv";
-  if (sim.scenario().type == ScenarioType::PickAndPlace) {
-    writeFileAtomically(grasp.string(), streamed(&graspCsv));
-  } else {
-    // A shaping run has no grasp: one left by an earlier pick and place in this folder would sit beside
-    // this run's summary as if it were its own.
-    std::filesystem::remove(grasp, ec);
-    if (ec)
-      throw std::runtime_error("cannot remove the earlier run's " + grasp.string() + ": " + ec.message());
-  }
 }
 
 }  // namespace rheo

@@ -159,6 +159,13 @@ private:
   std::string field_;
 };
 
+/// An arm that cannot reach its attachment point or its target, or is singular there: the file is well
+/// formed but the run cannot be done (rheoshape-cli exits 1 for it, as for a run that fails).
+class UnreachableError : public ScenarioError {
+public:
+  using ScenarioError::ScenarioError;
+};
+
 /// Parses and checks a scenario document. baseDir resolves relative file names. Throws ScenarioError.
 Scenario parseScenario(const std::string& jsonText, const std::string& baseDir = ".");
 /// Reads and parses a scenario file. Throws ScenarioError (field "file" when it cannot be read).

@@ -176,22 +176,22 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode, const EngineChe
     }
     const auto qInitial = arm->inverseKinematics(contact.initial);
     if (!qInitial)
-      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) +
-                                           " cannot reach its attachment point: " +
-                                           formatNumber((contact.initial - contact.base).norm(), 4) +
-                                           " m from its base, reach " + formatNumber(arm->reach(), 4) + " m");
+      throw UnreachableError("actuators",
+                             armName(static_cast<int>(c), contact) + " cannot reach its attachment point: " +
+                                 formatNumber((contact.initial - contact.base).norm(), 4) +
+                                 " m from its base, reach " + formatNumber(arm->reach(), 4) + " m");
     if (arm->manipulability(*qInitial) < 1e-3)
-      throw ScenarioError("actuators",
-                          armName(static_cast<int>(c), contact) + " is singular at its attachment point");
+      throw UnreachableError("actuators",
+                             armName(static_cast<int>(c), contact) + " is singular at its attachment point");
     const auto qTarget = arm->inverseKinematics(contact.target);
     contact.reachable = qTarget && arm->manipulability(*qTarget) >= 1e-3;
     if (!contact.reachable && mode != SetupMode::Preview)
-      throw ScenarioError("actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
-                                           formatNumber(contact.target.x(), 4) + ", " +
-                                           formatNumber(contact.target.y(), 4) +
-                                           ") m: " + formatNumber((contact.target - contact.base).norm(), 4) +
-                                           " m from its base, reach " + formatNumber(arm->reach(), 4) + " m" +
-                                           (qTarget ? " (singular there)" : ""));
+      throw UnreachableError(
+          "actuators", armName(static_cast<int>(c), contact) + " cannot reach its target (" +
+                           formatNumber(contact.target.x(), 4) + ", " + formatNumber(contact.target.y(), 4) +
+                           ") m: " + formatNumber((contact.target - contact.base).norm(), 4) +
+                           " m from its base, reach " + formatNumber(arm->reach(), 4) + " m" +
+                           (qTarget ? " (singular there)" : ""));
     model.arms.push_back(*arm);
     HeldNode h;
     h.node = contact.node;

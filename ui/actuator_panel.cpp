@@ -12,6 +12,8 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
 namespace rheo::ui {
 
 namespace {
@@ -143,8 +145,12 @@ void ActuatorPanel::setScenario(const Scenario& scenario, const PlanPreview& pre
   const ActuatorSpec& a = scenario.actuators;
   const QSignalBlocker b0(count_), b1(firstAngle_), b2(baseRadius_), b3(elbow_), b4(l1_), b5(l2_);
   // The boundary bounds the count; without a mesh (a broken shape) keep the box's own limit.
-  if (!preview.mesh.boundary.empty()) count_->setMaximum(static_cast<int>(preview.mesh.boundary.size()));
-  count_->setValue(a.nodes.empty() ? a.count : static_cast<int>(a.nodes.size()));
+  // The box shows the scenario's count even when it is more than the boundary has (the preview then says
+  // so): clamped, it showed the boundary's count, and entering that number changed nothing.
+  const int count = a.nodes.empty() ? a.count : static_cast<int>(a.nodes.size());
+  if (!preview.mesh.boundary.empty())
+    count_->setMaximum(std::max(count, static_cast<int>(preview.mesh.boundary.size())));
+  count_->setValue(count);
   firstAngle_->setValue(a.firstAngleDeg);
   baseRadius_->setValue(a.baseRadius / kMm);
   elbow_->setCurrentIndex(elbow_->findData(a.elbowSign >= 0 ? +1 : -1));

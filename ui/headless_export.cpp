@@ -79,9 +79,9 @@ int runHeadlessExport(const CommandLine& commandLine) {
   for (int i = 0; i < 3; ++i) QApplication::processEvents();
   const QStringList errors = window.exportAll(commandLine.exportDir);
   for (const QString& e : errors) printError(e);
-  std::fprintf(stdout, "rheoshape: ran %s to t = %g s, wrote %s\n",
+  std::fprintf(stdout, "rheoshape: ran %s to t = %g s, %s %s\n",
                commandLine.scenarios.join(QStringLiteral(", ")).toLocal8Bit().constData(),
-               window.controller()->time(),
+               window.controller()->time(), errors.isEmpty() ? "wrote" : "could not write all of",
                QDir::toNativeSeparators(commandLine.exportDir).toLocal8Bit().constData());
   return errors.isEmpty() && !failed ? 0 : 1;
 }

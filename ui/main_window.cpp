@@ -295,8 +295,8 @@ void MainWindow::wire() {
   connect(controller_, &SimulationController::loaded, this, &MainWindow::onRunLoaded);
   connect(controller_, &SimulationController::loadFailed, this, [this](const QString& message) {
     if (plots_->startRun({}, tr("#%1 %2").arg(runCounter_ + 1).arg(currentRunLabel_))) ++runCounter_;
-    statusBar()->showMessage(tr("The run cannot start: %1").arg(message));
-    if (document_->preview().error.isEmpty()) scene_->setError(tr("The run cannot start: %1").arg(message));
+    statusBar()->showMessage(cannotStartPrefix() + message);
+    if (document_->preview().error.isEmpty()) scene_->setError(cannotStartPrefix() + message);
     showState();
   });
   connect(controller_, &SimulationController::progressed, this, &MainWindow::onProgress);
@@ -405,6 +405,8 @@ void MainWindow::onRunLoaded() {
     ++runCounter_;
   currentRunLabel_ = label;
   scene_->setPickedContacts(plots_->pickedColors());
+  // The scenario runs now: an earlier "cannot start" is out of date (it stayed, even after a run).
+  if (statusBar()->currentMessage().startsWith(cannotStartPrefix())) statusBar()->clearMessage();
 }
 
 void MainWindow::onProgress() {

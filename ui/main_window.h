@@ -48,6 +48,8 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
 public:
+  /// How the status bar begins when the scenario cannot run (it goes once the scenario runs again).
+  static QString cannotStartPrefix() { return tr("The run cannot start: "); }
   using RecoveryChooser = std::function<RecoveryChoice(const RecoveryOffer&)>;
 
   explicit MainWindow(QWidget* parent = nullptr);

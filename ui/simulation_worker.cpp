@@ -192,7 +192,9 @@ void SimulationWorker::tick() {
   if (!fastest()) {
     const double now = wall_.nsecsElapsed() * 1e-9;
     double wanted = anchorSim_ + speed_ * (now - anchorWall_);
-    if (wanted - t > speed_ * 0.25) {
+    // Up to a sample period behind is waiting for the next sample (below), not lagging: at slow speeds
+    // (0.01x with 0.01 s samples) a sample is due only every second of wall time.
+    if (wanted - t > speed_ * 0.25 + samplePeriod()) {
       // The engine cannot keep up with the requested speed: do not try to catch up later.
       anchorSim_ = t;
       anchorWall_ = now;

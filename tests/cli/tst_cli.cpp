@@ -12,6 +12,8 @@
 #include <QProcess>
 #include <QTemporaryDir>
 
+#include <sys/stat.h>
+
 namespace {
 
 QString cli() { return qEnvironmentVariable("RHEOSHAPE_CLI"); }
@@ -138,8 +140,6 @@ private slots:
                                                         << "actuators.count";
     QTest::newRow("unknown key") << head + R"("controler": {}})"
                                  << "controler";
-    QTest::newRow("unreachable target") << head + R"("actuators": {"base_radius_m": 0.5}})"
-                                        << "actuators";
   }
   void badScenarioIsRefusedNamingTheField() {
     QFETCH(QByteArray, json);
@@ -152,6 +152,20 @@ private slots:
       QVERIFY2(r.exitCode == 2, qPrintable(QString("exit %1, stderr: %2").arg(r.exitCode).arg(r.err)));
       QVERIFY2(r.err.contains(field), qPrintable("stderr does not name '" + field + "': " + r.err));
       QVERIFY(!r.err.contains("terminate called"));
+    }
+    QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
+  }
+
+  void unreachableArmIsARunThatFails() {
+    // Well formed, but an arm cannot reach: exit 1 (the run failed), as the usage text promises, not 2.
+    QTemporaryDir dir;
+    const QString path = writeScenario(dir, "far.json", R"({"format": "rheoshape-scenario", "version": 1,
+        "actuators": {"base_radius_m": 0.5}})");
+    for (const QStringList& args :
+         {QStringList{"validate", path}, QStringList{"run", path, "--out", dir.filePath("o")}}) {
+      const Result r = runCli(args);
+      QVERIFY2(r.exitCode == 1, qPrintable(QString("exit %1, stderr: %2").arg(r.exitCode).arg(r.err)));
+      QVERIFY2(r.err.contains("actuators") && r.err.contains("cannot reach"), qPrintable(r.err));
     }
     QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
   }
@@ -208,6 +222,70 @@ private slots:
         runCli({"run", scenarioPath("default.json"), "--out", blocker + "/o", "--t-end", "0.01"});
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("--out"), qPrintable(r.err));
+  }
+
+  // A folder that exists but takes no file (as root, /proc/self): refused before the run, not after it.
+  void outFolderThatTakesNoFileIsAUsageError() {
+    const Result r = runCli({"run", scenarioPath("default.json"), "--out", "/proc/self", "--t-end", "0.01"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--out") && r.err.contains("cannot write"), qPrintable(r.err));
+  }
+
+  // A pipe as the scenario would block the reader for ever; it is refused at once.
+  void aPipeIsNotAScenarioFile() {
+    QTemporaryDir dir;
+    const QString fifo = dir.filePath("fifo.json");
+    QCOMPARE(::mkfifo(fifo.toLocal8Bit().constData(), 0600), 0);
+    QProcess p;
+    p.start(cli(), {"validate", fifo});
+    QVERIFY2(p.waitForFinished(20000), "validate blocked on a pipe");
+    QCOMPARE(p.exitCode(), 2);
+    QVERIFY2(QString::fromUtf8(p.readAllStandardError()).contains("not a plain file"), "");
+  }
+
+  // The folder holds one run's files, summary.json last. An earlier run's files and a killed writing's
+  // temporary file go first; when this writing fails (forces.csv cannot be replaced: a non-empty folder
+  // has its name), the folder holds no summary, so nothing vouches for files of two runs.
+  void aRunReplacesTheFoldersEarlierRun() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("o");
+    QCOMPARE(runCli({"run", scenarioPath("default.json"), "--out", out, "--t-end", "0.05"}).exitCode, 0);
+    QVERIFY(QFile::exists(out + "/summary.json"));
+    const QString stale = out + "/forces.csv.tmp-AbC123";
+    writeScenario(dir, "o/forces.csv.tmp-AbC123", "half a file");
+    writeScenario(dir, "o/notes.txt", "the user's own");
+    QCOMPARE(runCli({"run", scenarioPath("default.json"), "--out", out, "--t-end", "0.02"}).exitCode, 0);
+    QVERIFY(!QFile::exists(stale));
+    QVERIFY(QFile::exists(out + "/notes.txt"));  // only the run's own files are replaced
+    QCOMPARE(readLines(out + "/timeseries.csv").last().split(',').first().toDouble(), 0.02);
+
+    QVERIFY(QFile::remove(out + "/forces.csv"));
+    QVERIFY(QDir(out).mkdir("forces.csv"));
+    writeScenario(dir, "o/forces.csv/x", "blocks the rename");
+    const Result r = runCli({"run", scenarioPath("default.json"), "--out", out, "--t-end", "0.03"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("forces.csv"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(out + "/summary.json"));
+  }
+
+  // A file name that is not UTF-8 names the run in the summary with U+FFFD; the summary is not lost.
+  void aNonUtf8FileNameKeepsTheSummary() {
+    QTemporaryDir dir;
+    QFile original(scenarioPath("default.json"));
+    QVERIFY(original.open(QIODevice::ReadOnly));
+    const QByteArray name = dir.path().toLocal8Bit() + "/caf\xe9.json";
+    QFile copy(QFile::decodeName(name));
+    QVERIFY(copy.open(QIODevice::WriteOnly));
+    copy.write(original.readAll());
+    copy.close();
+    QProcess p;
+    p.start(cli(), {"run", QFile::decodeName(name), "--out", dir.filePath("o"), "--t-end", "0.02"});
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 0);
+    QFile summaryFile(dir.filePath("o/summary.json"));
+    QVERIFY(summaryFile.open(QIODevice::ReadOnly));
+    const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
+    QCOMPARE(summary["scenario"].toString(), QStringLiteral("caf\ufffd"));
   }
 
   void divergingRunStopsAndKeepsItsRecord() {

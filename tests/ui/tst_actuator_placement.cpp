@@ -116,6 +116,34 @@ private slots:
     QCOMPARE(doc->preview().contacts.size(), std::size_t(12));
   }
 
+  // Fewer boundary nodes than actuators: the Count box shows the scenario's 36 (it showed the
+  // boundary's 20, clamped, and entering 20 then changed nothing), and 20 entered there is taken.
+  void aCountAboveTheBoundaryIsShownAndCanBeLowered() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ScenarioDocument* doc = w.document();
+    const auto enter = [](QSpinBox* box, int value) {
+      box->setFocus();
+      box->selectAll();
+      QTest::keyClicks(box, QString::number(value));
+      QTest::keyClick(box, Qt::Key_Return);
+    };
+    clickTab(w.editorTabs(), 3);
+    auto* boundary = w.findChild<QSpinBox*>(QStringLiteral("boundaryNodes"));
+    QVERIFY(boundary);
+    enter(boundary, 20);
+    QCOMPARE(doc->scenario().mesh.boundaryNodes, 20);
+    QCOMPARE(doc->scenario().actuators.count, 36);
+    clickTab(w.editorTabs(), 2);
+    auto* count = w.findChild<QSpinBox*>(QStringLiteral("actuatorCount"));
+    QVERIFY(count);
+    QCOMPARE(count->value(), 36);
+    enter(count, 20);
+    QCOMPARE(doc->scenario().actuators.count, 20);
+    QCOMPARE(doc->preview().contacts.size(), std::size_t(20));
+  }
+
   void draggingAnActuatorSnapsToBoundaryNodes() {
     MainWindow w;
     w.show();

@@ -15,6 +15,7 @@
 #include <QLabel>
 #include <QLogValueAxis>
 #include <QSlider>
+#include <QStatusBar>
 #include <QTabBar>
 #include <QTabWidget>
 #include <QtTest>
@@ -177,6 +178,14 @@ private slots:
     QTRY_VERIFY(!w.controller()->message().isEmpty());
     QVERIFY(!run->isEnabled());
     QVERIFY(w.controller()->state() != SimulationController::State::Ready);
+    QTRY_VERIFY2(w.statusBar()->currentMessage().startsWith(MainWindow::cannotStartPrefix()),
+                 qPrintable(w.statusBar()->currentMessage()));
+    // Undone, the scenario runs again, and the status bar no longer says it cannot (the message stayed).
+    w.findChild<QAction*>(QStringLiteral("undoAction"))->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(w.controller()->state(), SimulationController::State::Ready, 60000);
+    QVERIFY(run->isEnabled());
+    QVERIFY2(!w.statusBar()->currentMessage().startsWith(MainWindow::cannotStartPrefix()),
+             qPrintable(w.statusBar()->currentMessage()));
   }
 };
 

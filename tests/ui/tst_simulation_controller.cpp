@@ -137,6 +137,21 @@ private slots:
     QCOMPARE(controller.state(), SimulationController::State::Ready);
   }
 
+  // At 0.01x a 0.01 s sample is due once a second of wall time: the run must advance, slowly (it stood
+  // still at t = 0 below about 0.04x, each wait for a sample taken for the engine not keeping up).
+  void slowSpeedsAdvance() {
+    SimulationController controller;
+    QSignalSpy loaded(&controller, &SimulationController::loaded);
+    controller.load(shortScenario());
+    QVERIFY(loaded.wait(60000));
+    controller.setSpeed(RunControls::speedForPosition(0));
+    QVERIFY(RunControls::speedForPosition(0) <= 0.011);
+    controller.play();
+    QTRY_VERIFY_WITH_TIMEOUT(controller.time() > 0.0, 20000);
+    QVERIFY2(controller.time() < 0.1, qPrintable(QString::number(controller.time())));  // not at full speed
+    controller.pause();
+  }
+
   void playQueuedBehindALoadStarts() {
     SimulationController controller;
     controller.load(shortScenario());
