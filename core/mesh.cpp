@@ -1,5 +1,9 @@
 #include "core/mesh.h"
 
+#include "core/format_number.h"
+
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -103,6 +107,20 @@ Mesh generateMesh(const ClosedCurve& curve, const MeshSpec& spec) {
   }
   mesh.elements.reserve(edges.size());
   for (const auto& [i, j] : edges) mesh.elements.push_back({i, j});
+  // An element between two nodes at one place has no direction, and its force divides by its length:
+  // a shape too thin for its rings (a superellipse of exponent 0.1 is nearly a cross) would pass here and
+  // fail at the run's first step. The same test as a mesh file's (core/mesh_io.cpp).
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : mesh.nodes) box.extend(p);
+  const double coincident = 1e-9 * box.diagonal().norm();
+  for (const auto& [i, j] : mesh.elements) {
+    const Vec2 a = mesh.nodes[static_cast<std::size_t>(i)], b = mesh.nodes[static_cast<std::size_t>(j)];
+    if ((a - b).norm() <= coincident)
+      throw ScenarioError("object.shape",
+                          "too thin for its mesh: two nodes of the mesh fall at one place, (" +
+                              formatNumber(a.x(), 4) + ", " + formatNumber(a.y(), 4) +
+                              ") m; give it more width or fewer nodes");
+  }
   return mesh;
 }
 

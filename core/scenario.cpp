@@ -53,14 +53,22 @@ constexpr const char* kFormatName = "rheoshape-scenario";
 constexpr int kMinBoundaryNodes = 3;
 constexpr int kMaxBoundaryNodes = 20000;
 constexpr std::size_t kMaxShapePoints = 10000;
-constexpr double kMaxEndTime = 1e5;        // s
-constexpr double kMinSamplePeriod = 1e-5;  // s
-constexpr double kMaxSamples = 1e7;        // time-series rows per run
-constexpr double kMaxSampleBytes = 2e9;    // the time series in memory
-constexpr double kMaxFrameBytes = 4e9;     // the frames in memory
-constexpr double kMinMaxStep = 1e-6;       // s
-constexpr double kMaxLeastSteps = 1e7;     // t_end / max_step
-constexpr double kMinAbsTol = 1e-15;       // m, a few times the rounding of a position 1 m out
+constexpr double kMaxEndTime = 1e5;  // s
+// Upper limits of physical parameters, far beyond any dough, arm or controller (the paper's are 6 g,
+// 460 N/m - 9000 N s/m, 0.5 kg and 1.5e-4 kg m^2 links, gains 500 1/s^2 and 50 1/s). Gains near the limit
+// make runs slow, not wrong: at kp 1e8 1/s^2 Set 1 takes about 2 s per simulated second.
+constexpr double kMaxMass = 1e6;                  // kg, a node or a link
+constexpr double kMaxInertia = 1e6;               // kg m^2
+constexpr double kMaxMaterialCoefficient = 1e12;  // N/m and N s/m
+constexpr double kMaxStiffnessGain = 1e12;        // 1/s^2, kp and Q_s's position weight
+constexpr double kMaxDampingGain = 1e6;           // 1/s, kd (and Q_s's velocity weight, 1)
+constexpr double kMinSamplePeriod = 1e-5;         // s
+constexpr double kMaxSamples = 1e7;               // time-series rows per run
+constexpr double kMaxSampleBytes = 2e9;           // the time series in memory
+constexpr double kMaxFrameBytes = 4e9;            // the frames in memory
+constexpr double kMinMaxStep = 1e-6;              // s
+constexpr double kMaxLeastSteps = 1e7;            // t_end / max_step
+constexpr double kMinAbsTol = 1e-15;              // m, a few times the rounding of a position 1 m out
 constexpr int kMaxSeedSamples = 100000;
 constexpr std::size_t kMaxScenarioNesting = 64;  // levels of arrays and objects
 
@@ -641,6 +649,11 @@ void require(bool ok, const std::string& path, const std::string& message) {
 void requirePositive(double x, const std::string& path) {
   require(x > 0.0, path, "must be > 0, got " + numberText(x));
 }
+// Positive and at most `max`: far beyond any physical value, a number (1e300) would pass to the engine and
+// fail its first step with the integrator's message only.
+void requirePositive(double x, const std::string& path, double max) {
+  require(x > 0.0 && x <= max, path, "must be in (0, " + formatNumber(max) + "], got " + numberText(x));
+}
 void requireFinite(double x, const std::string& path) {
   require(std::isfinite(x), path, "must be a finite number");
 }
@@ -690,10 +703,10 @@ void validateShape(const ShapeSpec& spec, const std::string& path) {
 }
 
 void validateMaterial(const Material& m, const std::string& path) {
-  requirePositive(m.nodeMass, child(path, "node_mass_kg"));
-  requirePositive(m.k1, child(path, "k1_N_per_m"));
-  requirePositive(m.c1, child(path, "c1_Ns_per_m"));
-  requirePositive(m.c2, child(path, "c2_Ns_per_m"));
+  requirePositive(m.nodeMass, child(path, "node_mass_kg"), kMaxMass);
+  requirePositive(m.k1, child(path, "k1_N_per_m"), kMaxMaterialCoefficient);
+  requirePositive(m.c1, child(path, "c1_Ns_per_m"), kMaxMaterialCoefficient);
+  requirePositive(m.c2, child(path, "c2_Ns_per_m"), kMaxMaterialCoefficient);
 }
 
 // Checks the generated mesh's counts; returns the number of nodes.
@@ -717,16 +730,16 @@ long long validateMeshCounts(const MeshSpec& mesh) {
 }
 
 void validateArm(const ArmParameters& arm, const std::string& path) {
-  requirePositive(arm.l1, child(path, "l1_m"));
-  requirePositive(arm.l2, child(path, "l2_m"));
-  requirePositive(arm.m1, child(path, "m1_kg"));
-  requirePositive(arm.m2, child(path, "m2_kg"));
+  requirePositive(arm.l1, child(path, "l1_m"), kMaxSceneCoordinate);
+  requirePositive(arm.l2, child(path, "l2_m"), kMaxSceneCoordinate);
+  requirePositive(arm.m1, child(path, "m1_kg"), kMaxMass);
+  requirePositive(arm.m2, child(path, "m2_kg"), kMaxMass);
   require(arm.lc1 >= 0.0 && arm.lc1 <= arm.l1, child(path, "lc1_m"),
           "must lie on the link, in [0, l1_m = " + numberText(arm.l1) + " m], got " + numberText(arm.lc1));
   require(arm.lc2 >= 0.0 && arm.lc2 <= arm.l2, child(path, "lc2_m"),
           "must lie on the link, in [0, l2_m = " + numberText(arm.l2) + " m], got " + numberText(arm.lc2));
-  requirePositive(arm.I1, child(path, "I1_kg_m2"));
-  requirePositive(arm.I2, child(path, "I2_kg_m2"));
+  requirePositive(arm.I1, child(path, "I1_kg_m2"), kMaxInertia);
+  requirePositive(arm.I2, child(path, "I2_kg_m2"), kMaxInertia);
 }
 
 void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
@@ -769,11 +782,11 @@ void validateActuators(const ActuatorSpec& a, int boundaryNodes) {
 }
 
 void validateController(const ControllerSpec& c) {
-  requirePositive(c.kp, "controller.kp_per_s2");
-  requirePositive(c.kd, "controller.kd_per_s");
+  requirePositive(c.kp, "controller.kp_per_s2", kMaxStiffnessGain);
+  requirePositive(c.kd, "controller.kd_per_s", kMaxDampingGain);
   const RobustSpec& r = c.robust;
-  requirePositive(r.qPosition, "controller.robust.q_position_per_s2");
-  requirePositive(r.qVelocity, "controller.robust.q_velocity");
+  requirePositive(r.qPosition, "controller.robust.q_position_per_s2", kMaxStiffnessGain);
+  requirePositive(r.qVelocity, "controller.robust.q_velocity", kMaxDampingGain);
   requirePositive(r.lambda, "controller.robust.lambda");
   require(r.massUncertainty >= 0.0 && r.massUncertainty < kMaxMassUncertainty,
           "controller.robust.mass_uncertainty",

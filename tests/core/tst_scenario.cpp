@@ -450,17 +450,17 @@ private slots:
     row("NaN literal", doc(R"("integrator": {"t_end_s": NaN})"), "", "not JSON");
     // Material.
     row("negative mass", doc(R"("material": {"plant": {"node_mass_kg": -0.006}})"),
-        "material.plant.node_mass_kg", "must be > 0, got -0.006");
+        "material.plant.node_mass_kg", "must be in (0, 1e+06], got -0.006");
     row("zero mass", doc(R"("material": {"plant": {"node_mass_kg": 0}})"), "material.plant.node_mass_kg",
-        "must be > 0");
+        "must be in (0, ");
     row("zero stiffness", doc(R"("material": {"plant": {"k1_N_per_m": 0}})"), "material.plant.k1_N_per_m",
-        "must be > 0");
+        "must be in (0, ");
     row("negative c1", doc(R"("material": {"plant": {"c1_Ns_per_m": -5}})"), "material.plant.c1_Ns_per_m",
-        "must be > 0");
+        "must be in (0, ");
     row("zero c2", doc(R"("material": {"plant": {"c2_Ns_per_m": 0}})"), "material.plant.c2_Ns_per_m",
-        "must be > 0");
+        "must be in (0, ");
     row("bad model mass", doc(R"("material": {"model": {"node_mass_kg": -1}})"),
-        "material.model.node_mass_kg", "must be > 0");
+        "material.model.node_mass_kg", "must be in (0, ");
     // Mesh sizes.
     row("boundary too small", doc(R"("object": {"mesh": {"boundary_nodes": 2}})"),
         "object.mesh.boundary_nodes", "must be in [3, 20000], got 2");
@@ -494,10 +494,11 @@ private slots:
     row("elbow zero", doc(R"("actuators": {"elbow": 0})"), "actuators.elbow", "must be 1 or -1");
     row("elbow two", doc(R"("actuators": {"elbow": 2})"), "actuators.elbow", "must be 1 or -1");
     row("negative link", doc(R"("actuators": {"arm": {"l1_m": -0.06}})"), "actuators.arm.l1_m",
-        "must be > 0");
-    row("zero link mass", doc(R"("actuators": {"arm": {"m2_kg": 0}})"), "actuators.arm.m2_kg", "must be > 0");
+        "must be in (0, ");
+    row("zero link mass", doc(R"("actuators": {"arm": {"m2_kg": 0}})"), "actuators.arm.m2_kg",
+        "must be in (0, ");
     row("zero inertia", doc(R"("actuators": {"arm": {"I2_kg_m2": 0}})"), "actuators.arm.I2_kg_m2",
-        "must be > 0");
+        "must be in (0, ");
     row("zero base radius", doc(R"("actuators": {"base_radius_m": 0})"), "actuators.base_radius_m",
         "must be > 0");
     // Integrator limits.
@@ -554,12 +555,21 @@ private slots:
     row("negative centre of mass", doc(R"("actuators": {"arm": {"lc2_m": -0.01}})"), "actuators.arm.lc2_m",
         "must lie on the link");
     // Controller.
-    row("zero kp", doc(R"("controller": {"kp_per_s2": 0})"), "controller.kp_per_s2", "must be > 0");
-    row("negative kd", doc(R"("controller": {"kd_per_s": -50})"), "controller.kd_per_s", "must be > 0");
+    row("zero kp", doc(R"("controller": {"kp_per_s2": 0})"), "controller.kp_per_s2", "must be in (0, ");
+    row("negative kd", doc(R"("controller": {"kd_per_s": -50})"), "controller.kd_per_s", "must be in (0, ");
+    // Far beyond any physical value: refused, not left to fail the first step with CVODE's message.
+    row("absurd kp", doc(R"("controller": {"kp_per_s2": 1e300})"), "controller.kp_per_s2",
+        "must be in (0, 1e+12], got 1e+300");
+    row("absurd node mass", doc(R"("material": {"plant": {"node_mass_kg": 1e300}})"),
+        "material.plant.node_mass_kg", "must be in (0, 1e+06]");
+    row("absurd inertia", doc(R"("actuators": {"arm": {"I2_kg_m2": 1e12}})"), "actuators.arm.I2_kg_m2",
+        "must be in (0, 1e+06]");
+    row("absurd damper", doc(R"("material": {"model": {"c2_Ns_per_m": 1e13}})"), "material.model.c2_Ns_per_m",
+        "must be in (0, 1e+12]");
     row("zero lambda", doc(R"("controller": {"robust": {"lambda": 0}})"), "controller.robust.lambda",
         "must be > 0");
     row("zero Q position", doc(R"("controller": {"robust": {"q_position_per_s2": 0}})"),
-        "controller.robust.q_position_per_s2", "must be > 0");
+        "controller.robust.q_position_per_s2", "must be in (0, ");
     row("mass uncertainty 0.5", doc(R"("controller": {"robust": {"mass_uncertainty": 0.5}})"),
         "controller.robust.mass_uncertainty", "[0, 0.5), so that 1 - delta2 > 0");
     row("negative mass uncertainty", doc(R"("controller": {"robust": {"mass_uncertainty": -0.1}})"),
@@ -636,6 +646,25 @@ private slots:
         }(),
         "target.points_m", "at most 10000");
   }
+  // A superellipse of exponent 0.1 is nearly a cross: the rings of the generated mesh put two nodes at
+  // one place. It is refused when the mesh is made (validate took it; the run failed at t = 0 with
+  // CVODE's message only). 0.2 is thin but sound.
+  void aShapeTooThinForItsMeshIsRefused() {
+    ShapeSpec thin;
+    thin.kind = ShapeKind::Superellipse;
+    thin.a = thin.b = 0.04;
+    thin.exponent = 0.1;
+    try {
+      generateMesh(*makeCurve(thin), MeshSpec{});
+      QFAIL("a mesh with coincident nodes was made");
+    } catch (const ScenarioError& e) {
+      QCOMPARE(QString::fromStdString(e.field()), QString("object.shape"));
+      QVERIFY2(QString(e.what()).contains("too thin"), e.what());
+    }
+    thin.exponent = 0.2;
+    QCOMPARE(generateMesh(*makeCurve(thin), MeshSpec{}).nodeCount(), 145);
+  }
+
   // rheoshape-cli --t-end: the limits are checked again, over the run's own length (a pick and place ends
   // with its operation).
   void aNewEndTimeIsCheckedLikeTheFile() {
@@ -710,7 +739,7 @@ private slots:
                               << "line 2";
     QTest::newRow("bad value") << "bad"
                                << "material.plant.k1_N_per_m"
-                               << "must be > 0";
+                               << "must be in (0, 1e+12]";
   }
   void loadScenarioFileErrors() {
     QFETCH(QString, kind);
