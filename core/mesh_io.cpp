@@ -82,6 +82,8 @@ using Json = nlohmann::ordered_json;
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
 constexpr int kMaxMeshNesting = 16;  // levels of arrays and objects
+constexpr std::size_t kMaxElementsPerNode = 10;  // on average; a triangulation has under 3
+constexpr int kMaxElementsOfNode = 64;           // at one node
 
 Vec2 readPoint(const Json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
@@ -174,6 +176,13 @@ Mesh parseMeshJson(const std::string& jsonText) {
 
   const Json& elements = requireArray(doc, "elements");
   if (elements.empty()) fail("elements", "a mesh needs at least one element");
+  // A planar triangulation has fewer than 3 elements a node. Far denser networks (a complete graph of a
+  // few thousand nodes: 1e6 elements, gigabytes and minutes to set up, a dense Newton matrix) are refused.
+  if (elements.size() > kMaxElementsPerNode * n)
+    fail("elements", std::to_string(elements.size()) + " elements for " + std::to_string(n) +
+                         " nodes; a mesh may have at most " + std::to_string(kMaxElementsPerNode) +
+                         " elements a node");
+  std::vector<int> degree(n, 0);
   std::unordered_map<std::uint64_t, std::size_t> firstSeen;
   firstSeen.reserve(elements.size());
   std::vector<char> used(n, 0);
@@ -195,6 +204,10 @@ Mesh parseMeshJson(const std::string& jsonText) {
         coincident)
       fail(path, "joins nodes " + std::to_string(i) + " and " + std::to_string(j) +
                      ", which are at the same position");
+    for (const int node : {i, j})
+      if (++degree[static_cast<std::size_t>(node)] > kMaxElementsOfNode)
+        fail(path, "node " + std::to_string(node) + " would join more than " +
+                       std::to_string(kMaxElementsOfNode) + " elements");
     used[static_cast<std::size_t>(i)] = used[static_cast<std::size_t>(j)] = 1;
     mesh.elements.push_back({i, j});
   }

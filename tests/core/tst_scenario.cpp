@@ -1058,6 +1058,21 @@ private slots:
                        R"([[0, 1], [1, 2], [2, 2], [2, 3], [3, 0], [0, 4], [1, 4], [2, 4], [3, 4]])"),
         "elements[2]", "joins node 2 to itself");
     row("no elements", squareMeshWith("elements", "[]"), "elements", "at least one element");
+    // Far denser than a mesh: more than 10 elements a node (counted before they are read), or a node
+    // in more than 64 (a hub of 65 spokes).
+    std::string many = "[";
+    for (int k = 0; k < 51; ++k) many += std::string(k ? ", " : "") + "[0, 1]";
+    row("too many elements", squareMeshWith("elements", many + "]"), "elements",
+        "51 elements for 5 nodes; a mesh may have at most 10 elements a node");
+    std::string hubNodes = "[[0, 0]", spokes = "[";
+    for (int k = 0; k < 65; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 65.0;
+      hubNodes += ", [" + std::to_string(std::cos(a)) + ", " + std::to_string(std::sin(a)) + "]";
+      spokes += std::string(k ? ", " : "") + "[0, " + std::to_string(k + 1) + "]";
+    }
+    row("a hub of 65 elements",
+        R"({"nodes": )" + hubNodes + R"(], "elements": )" + spokes + R"(], "boundary": [1, 2, 3]})",
+        "elements[64]", "node 0 would join more than 64 elements");
     row("coincident nodes",
         R"({"nodes": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1], [0.05, 0.05], [0.05, 0.05]],
             "elements": )" +
