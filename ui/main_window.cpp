@@ -13,6 +13,7 @@
 #include "ui/run_controls.h"
 #include "ui/run_series.h"
 #include "ui/scenario_document.h"
+#include "ui/scenario_edit_command.h"
 #include "ui/scenario_edits.h"
 #include "ui/scenario_locator.h"
 #include "ui/scene_view.h"
@@ -309,6 +310,17 @@ void MainWindow::wire() {
 }
 
 void MainWindow::onScenarioChanged() {
+  // A new name is not a new run: the run, finished or not, stays the current one under its new name
+  // (renaming a finished run threw it away, and Export all then wrote the new run's t = 0 only).
+  Scenario renamed = controller_->scenario();
+  renamed.name = document_->scenario().name;
+  if (renamed.name != controller_->scenario().name && sameScenario(renamed, document_->scenario())) {
+    controller_->rename(renamed.name);
+    refreshEditors();
+    rebuildSceneContent();
+    updatePreviewStatus();
+    return;
+  }
   // A changed scenario is a new run; the old one stays in the plots (onRunLoaded). Loading it first
   // clears the old run's state, so the scene shows the new rest state: the last state of a pick and
   // place (its object at the place pose) widened the view fitted when the next file was opened.

@@ -85,6 +85,8 @@ public:
   long steps() const { return steps_; }
   QString message() const { return message_; }
   const Scenario& scenario() const { return scenario_; }
+  /// The run's scenario under a new name (the name is not part of the physics: the run goes on).
+  void rename(const std::string& name) { scenario_.name = name; }
   quint64 generation() const { return generation_; }
   /// The GUI thread's copy of everything recorded in this generation so far.
   const Recording& recording() const { return recording_; }

@@ -4,6 +4,7 @@
 
 #include <QApplication>
 #include <QContextMenuEvent>
+#include <QGraphicsLayout>
 #include <QGuiApplication>
 #include <QLegend>
 #include <QLegendMarker>
@@ -433,7 +434,7 @@ void TimeSeriesPlot::updateLogTicks() {
   if (axis->minorTickCount() != minor) axis->setMinorTickCount(minor);
 }
 
-void TimeSeriesPlot::fitLegend() {
+void TimeSeriesPlot::fitLegend(bool exporting) {
   QLegend* legend = chart()->legend();
   const QFontMetricsF metrics(legend->font());
   // What Qt's legend gives an entry: the coloured square, spacing and margins round the label.
@@ -463,9 +464,13 @@ void TimeSeriesPlot::fitLegend() {
   const double available = chart()->size().width() - 16.0;  // the chart's and legend's margins
   double full = current, brief = current;
   for (const Run& r : runs) full += entryWidth(r.full), brief += entryWidth(r.brief);
+  // An exported plot has no tooltip to name the runs: when the names do not fit in one row below the
+  // plot, they go in a column to its right, whole (a comparison of four runs read "#1 #2 #3").
+  const bool column = exporting && full > available;
+  legend->setAlignment(column ? Qt::AlignRight : Qt::AlignBottom);
   for (const Run& r : runs) {
-    r.marker->setLabel(full <= available ? r.full : r.brief);
-    r.marker->setVisible(brief <= available);
+    r.marker->setLabel(column || full <= available ? r.full : r.brief);
+    r.marker->setVisible(column || brief <= available);
   }
   // Shown over the legend: every entry's whole name, also when the legend had to shorten them.
   legend->setToolTip(runs.empty() ? QString() : tip.join(QLatin1Char('\n')));
@@ -707,10 +712,13 @@ bool TimeSeriesPlot::renderWith(Paint&& paint) {
   hoverTime_.reset();
   fullResolution_ = true;
   for (Trace& t : traces_) refreshSeries(t, true);
+  fitLegend(true);
+  if (chart()->layout()) chart()->layout()->activate();  // the legend's new place before painting
   const bool ok = paint();
   fullResolution_ = false;
   hoverTime_ = hover;
   for (Trace& t : traces_) refreshSeries(t, false);
+  fitLegend();
   return ok;
 }
 

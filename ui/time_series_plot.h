@@ -125,8 +125,9 @@ private:
   void keepTicksNice(QValueAxis* axis, double pixelsPerTick);
   void updateValueTicks(QValueAxis* axis, double pixelsPerTick);
   void updateLogTicks();
-  /// Shortens, then hides the earlier runs' legend entries when the legend cannot hold them whole.
-  void fitLegend();
+  /// Shortens, then hides the earlier runs' legend entries when the legend cannot hold them whole;
+  /// for an export, moves them whole into a column beside the plot instead.
+  void fitLegend(bool exporting = false);
   /// Hides the read-out box: the mouse is gone (left, a menu or dialog took it, the plot hid).
   void clearHover();
   QStringList readoutParts(double t) const;

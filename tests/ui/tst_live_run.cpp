@@ -13,6 +13,7 @@
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QLogValueAxis>
 #include <QSlider>
 #include <QStatusBar>
@@ -158,6 +159,37 @@ private slots:
     const QVector<QPointF> data = w.plots()->rmsPlot()->traceData(QStringLiteral("rms"));
     QCOMPARE(data.size(), qsizetype(3));  // 0, 0.01 and 0.015 s
     QCOMPARE(data.last().x(), 0.015);
+  }
+
+  // Renaming a finished run keeps it: the same samples, finished, exported under the new name (the
+  // rename reloaded the scenario and threw the run away). A physical edit still starts a new run.
+  void renamingAFinishedRunKeepsIt() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    typeParameter(w, QStringLiteral("tEnd"), QStringLiteral("0.015"));
+    SimulationController* controller = w.controller();
+    QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
+    QTest::keyClick(&w, Qt::Key_F5);
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Finished, 60000);
+    const std::size_t samples = controller->recording().samples.size();
+    QCOMPARE(samples, std::size_t(3));
+
+    auto* name = w.findChild<QLineEdit*>(QStringLiteral("scenarioName"));
+    QVERIFY(name);
+    name->setFocus();
+    name->selectAll();
+    QTest::keyClicks(name, QStringLiteral("renamed"));
+    QTest::keyClick(name, Qt::Key_Return);
+    QCOMPARE(w.document()->scenario().name, std::string("renamed"));
+    QTest::qWait(200);  // a reload would have answered by now
+    QCOMPARE(controller->state(), SimulationController::State::Finished);
+    QCOMPARE(controller->recording().samples.size(), samples);
+    QCOMPARE(controller->runInfo().scenarioName, std::string("renamed"));
+
+    typeParameter(w, QStringLiteral("tEnd"), QStringLiteral("0.02"));
+    QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
+    QCOMPARE(controller->recording().samples.size(), std::size_t(1));
   }
 
   // A value the file format refuses (a largest step of 1 ns: at least 6e10 steps for 60 s) is refused

@@ -11,6 +11,7 @@
 #include <QLegendMarker>
 #include <QLogValueAxis>
 #include <QMenu>
+#include <QTemporaryDir>
 #include <QTimer>
 #include <QValueAxis>
 #include <QtTest>
@@ -303,6 +304,22 @@ private slots:
       QVERIFY2(shownLabels.contains(name), qPrintable(shownLabels.join(", ")));
     // Every earlier run's whole name is in the legend's tooltip.
     for (const QString& run : runs) QVERIFY2(legend->toolTip().contains(run), qPrintable(legend->toolTip()));
+
+    // An export has no tooltip: it names every run whole, in a column beside the plot (it read "#1 #2
+    // #3 #4"), and the plot on screen keeps its row of short names below.
+    QTemporaryDir dir;
+    const QString svg = dir.filePath(QStringLiteral("forces.svg"));
+    QVERIFY(plot.saveSvg(svg));
+    QFile file(svg);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    const QString text = QString::fromUtf8(file.readAll());
+    for (const QString& run : runs)
+      QVERIFY2(text.contains(QStringLiteral(">%1</text>").arg(run)), qPrintable(run));
+    QCOMPARE(legend->alignment(), Qt::Alignment(Qt::AlignBottom));
+    QVERIFY(elidedLabels(plot, legend).isEmpty());
+    QVERIFY(!legend->markers().isEmpty());
+    for (QLegendMarker* marker : legend->markers())
+      if (marker->isVisible()) QVERIFY2(!runs.contains(marker->label()), qPrintable(marker->label()));
 
     // A wide plot has room for the whole names.
     plot.resize(1400, 240);
