@@ -91,9 +91,10 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   const auto start = std::chrono::steady_clock::now();
   const rheo::RunStatus status = sim->run();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  rheo::RunInfo info;
-  info.scenarioName = fs::path(path).stem().string();
+  rheo::RunInfo info;  // summary.json names the run by the scenario's name, as the GUI's export does
+  info.scenarioFile = path;
   info.wallSeconds = wall;
+  const std::string stem = fs::path(path).stem().string();  // for the one-line report below
   try {
     rheo::writeRunOutputs(*sim, info, outDir);
   } catch (const std::exception& e) {
@@ -104,10 +105,10 @@ int runOne(const std::string& path, const std::string& outDir, double tEnd, bool
   if (!quiet || status != rheo::RunStatus::Finished)
     std::printf(
         "%-36s %-8s t=%7.2f s  rms=%.3e m  area_err=%.3e m^2  boundary_err=%.3e m  steps=%ld  wall=%.3f s\n",
-        info.scenarioName.c_str(), rheo::toString(status).c_str(), sim->time(), last.rmsError, last.areaError,
+        stem.c_str(), rheo::toString(status).c_str(), sim->time(), last.rmsError, last.areaError,
         last.boundaryError, sim->steps(), wall);
   if (status != rheo::RunStatus::Finished) {
-    std::cerr << info.scenarioName << ": " << sim->message() << "\n";
+    std::cerr << stem << ": " << sim->message() << "\n";
     return kRunFailed;
   }
   std::printf("results in %s\n", outDir.c_str());

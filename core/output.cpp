@@ -172,6 +172,7 @@ std::string summaryJson(const Simulation& sim, const RunInfo& info) {
   for (const Sample& s : samples)
     for (const Vec2& f : s.contactForce) peak = std::max(peak, f.norm());
   j["scenario"] = info.scenarioName.empty() ? sim.scenario().name : info.scenarioName;
+  if (!info.scenarioFile.empty()) j["scenario_file"] = info.scenarioFile;
   // Whether the recorded run is sound: a run stopped before its end time (--run-to, a pause) is "ok".
   const RunStatus status = sim.status();
   j["status"] = (status == RunStatus::Diverged || status == RunStatus::Error) ? toString(status) : "ok";

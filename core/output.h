@@ -10,8 +10,9 @@
 namespace rheo {
 
 struct RunInfo {
-  std::string scenarioName;  // as in summary.json "scenario"
+  std::string scenarioName;  // as in summary.json "scenario"; empty: the scenario's own name
   double wallSeconds = 0.0;  // s, wall time of the run
+  std::string scenarioFile;  // the file the scenario came from (summary.json "scenario_file"), if any
 };
 
 /// The CSV text; with a sink it is handed to the sink in pieces instead and the result is empty.

@@ -100,7 +100,10 @@ private slots:
       QVERIFY2(summary.contains(key), key);
     QCOMPARE(summary["status"].toString(), QString("ok"));
     QCOMPARE(summary["t_end_s"].toDouble(), 1.0);
-    QCOMPARE(summary["scenario"].toString(), QString("default"));
+    // The scenario's name, as the GUI's export writes it, and the file it came from.
+    QCOMPARE(summary["scenario"].toString(), QString("Default: circle to ellipse, 36 actuators"));
+    QVERIFY2(summary["scenario_file"].toString().endsWith("default.json"),
+             qPrintable(summary["scenario_file"].toString()));
     QVERIFY(summary["final_rms_error_m"].toDouble() < 1e-6);
     QVERIFY(summary["peak_force_N"].toDouble() > 1.0);
   }
@@ -268,7 +271,7 @@ private slots:
     QVERIFY(!QFile::exists(out + "/summary.json"));
   }
 
-  // A file name that is not UTF-8 names the run in the summary with U+FFFD; the summary is not lost.
+  // A file name that is not UTF-8 is in the summary with U+FFFD; the summary is not lost.
   void aNonUtf8FileNameKeepsTheSummary() {
     QTemporaryDir dir;
     QFile original(scenarioPath("default.json"));
@@ -285,7 +288,8 @@ private slots:
     QFile summaryFile(dir.filePath("o/summary.json"));
     QVERIFY(summaryFile.open(QIODevice::ReadOnly));
     const QJsonObject summary = QJsonDocument::fromJson(summaryFile.readAll()).object();
-    QCOMPARE(summary["scenario"].toString(), QStringLiteral("caf\ufffd"));
+    QVERIFY2(summary["scenario_file"].toString().endsWith(QStringLiteral("caf\ufffd.json")),
+             qPrintable(summary["scenario_file"].toString()));
   }
 
   void divergingRunStopsAndKeepsItsRecord() {

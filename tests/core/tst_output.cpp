@@ -39,13 +39,13 @@ private slots:
     QVERIFY(sim.advanceTo(2.0) == RunStatus::Ready);
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
-    writeRunOutputs(sim, RunInfo{"set1", 0.5}, dir.path().toStdString());
+    writeRunOutputs(sim, RunInfo{"set1", 0.5, {}}, dir.path().toStdString());
     const std::string forces = forcesCsv(sim);
     QVERIFY2(forces.size() > 2 * (std::size_t{1} << 18), "forces.csv spans several pieces");
     QCOMPARE(readAll(dir.filePath("forces.csv")), forces);
     QCOMPARE(readAll(dir.filePath("timeseries.csv")), timeseriesCsv(sim));
     QCOMPARE(readAll(dir.filePath("shapes.csv")), shapesCsv(sim));
-    QCOMPARE(readAll(dir.filePath("summary.json")), summaryJson(sim, RunInfo{"set1", 0.5}));
+    QCOMPARE(readAll(dir.filePath("summary.json")), summaryJson(sim, RunInfo{"set1", 0.5, {}}));
     // 36 contacts, 201 samples (t = 0 ... 2 s), and the header.
     QCOMPARE(std::count(forces.begin(), forces.end(), '\n'), 36L * 201 + 1);
   }
