@@ -589,7 +589,7 @@ RunStatus PickAndPlaceEngine::advanceTo(double tRequested) {
     return status_;
   // The run ends with the operation, or earlier when the integrator's end time says so (rheoshape-cli
   // --t-end), like a shaping run.
-  const double end = std::min(scenario_.gripper.duration, scenario_.integrator.tEnd);
+  const double end = runEnd(scenario_);
   const double tEnd = std::min(tRequested, end);
   const IntegratorSpec& is = scenario_.integrator;
   const double h = scenario_.gripper.macroStep;

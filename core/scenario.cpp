@@ -933,7 +933,7 @@ MeshCounts meshCounts(const MeshSpec& mesh) {
 void validateIntegrator(const Scenario& s, const MeshCounts& mesh) {
   if (s.type == ScenarioType::PickAndPlace) {
     // The run ends with the operation; the fingers are recorded, and the dough steps at most a macro step.
-    const double end = std::min(s.integrator.tEnd, s.gripper.duration);
+    const double end = runEnd(s);
     validateIntegrator(s.integrator, {end, mesh.nodes, mesh.elements, 3, 0, 3});
     require(end / s.gripper.macroStep <= kMaxLeastSteps, "gripper.macro_step_s",
             "the operation takes " +

@@ -7,6 +7,7 @@
 #include "core/planner.h"
 #include "core/shape.h"
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -177,6 +178,11 @@ void checkScenario(const Scenario& scenario, const Mesh* mesh = nullptr);
 /// Replaces the end time (s), as rheoshape-cli's --t-end does, and checks the integrator's fields again:
 /// the limits on samples, frames and steps depend on it. Throws ScenarioError naming the field.
 void setEndTime(Scenario& scenario, double tEnd);
+/// When a run of the scenario ends, s: t_end_s, or a pick and place's operation when that ends sooner.
+inline double runEnd(const Scenario& s) {
+  return s.type == ScenarioType::PickAndPlace ? std::min(s.integrator.tEnd, s.gripper.duration)
+                                              : s.integrator.tEnd;
+}
 /// Writes the scenario as JSON text (every field, so the file documents itself).
 std::string scenarioToJson(const Scenario& scenario);
 /// Writes atomically (temporary file in the same folder, then rename). Throws std::runtime_error.

@@ -325,9 +325,13 @@ void MainWindow::onScenarioChanged() {
   // clears the old run's state, so the scene shows the new rest state: the last state of a pick and
   // place (its object at the place pose) widened the view fitted when the next file was opened.
   replay_->goLive();
+  // Shaping and pick and place have different scenes (a pick and place's tray and place pose lay off
+  // the view fitted to a shaping scene): a change of kind fits the view again, as opening a file does.
+  const bool otherKind = controller_->scenario().type != document_->scenario().type;
   controller_->load(document_->scenario());
   refreshEditors();
   rebuildSceneContent();
+  if (otherKind) scene_->fitToView();
   updatePreviewStatus();
 }
 

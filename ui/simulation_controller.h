@@ -80,7 +80,7 @@ public:
   /// True between load() and the worker's answer to it.
   bool isLoading() const { return awaitingLoad_; }
   double time() const { return snapshot_.t; }
-  double endTime() const { return scenario_.integrator.tEnd; }
+  double endTime() const { return runEnd(scenario_); }
   double realTimeFactor() const { return realTimeFactor_; }
   long steps() const { return steps_; }
   QString message() const { return message_; }

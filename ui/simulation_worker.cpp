@@ -28,7 +28,7 @@ SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<
 }
 
 double SimulationWorker::endTime() const {
-  return simulation_ ? simulation_->scenario().integrator.tEnd : 0.0;
+  return simulation_ ? runEnd(simulation_->scenario()) : 0.0;
 }
 
 void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint64 command) {

@@ -19,6 +19,7 @@
 #include <QDir>
 #include <QFile>
 #include <QImage>
+#include <QLabel>
 #include <QPainter>
 #include <QSlider>
 #include <QSpinBox>
@@ -285,6 +286,34 @@ private slots:
     QVERIFY(w.openFile(scenarioPath("default.json"), false));
     QCOMPARE(w.sceneView()->view().pixelsPerMetre, expected.pixelsPerMetre);
     QCOMPARE(w.sceneView()->view().origin, expected.origin);
+  }
+
+  // A shaping scenario turned into a pick and place on the Parameters tab: the view fits the new scene
+  // (the tray and the place pose lay outside the shaping view), and the toolbar's end is the operation's
+  // 10 s, not t_end_s's 60 s.
+  void changingTheKindFitsTheViewAndTheEnd() {
+    MainWindow w;
+    w.resize(1300, 850);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(scenarioPath("default.json"), false));
+    const ViewTransform shaping = w.sceneView()->view();
+    auto* type = w.findChild<QComboBox*>(QStringLiteral("scenarioType"));
+    QVERIFY(type);
+    const int pickAndPlace = type->findData(int(ScenarioType::PickAndPlace));
+    type->setCurrentIndex(pickAndPlace);
+    emit type->activated(pickAndPlace);
+    QCOMPARE(w.document()->scenario().type, ScenarioType::PickAndPlace);
+    QTRY_COMPARE_WITH_TIMEOUT(w.controller()->state(), SimulationController::State::Ready, 60000);
+    const ViewTransform fitted = w.sceneView()->view();
+    QVERIFY(fitted.pixelsPerMetre != shaping.pixelsPerMetre);
+    w.sceneView()->fitToView();  // already fitted: no change
+    QCOMPARE(w.sceneView()->view().pixelsPerMetre, fitted.pixelsPerMetre);
+    QCOMPARE(w.sceneView()->view().origin, fitted.origin);
+    QCOMPARE(w.controller()->endTime(), w.document()->scenario().gripper.duration);
+    auto* time = w.findChild<QLabel*>(QStringLiteral("timeLabel"));
+    QVERIFY(time);
+    QTRY_COMPARE(time->text(), QStringLiteral("t = 0.00 s / 10 s"));
   }
 
   void carryIsDrawnPlottedReplayedAndExported() {
