@@ -486,9 +486,16 @@ std::string formatPoint(const Vec2& p) {
 void requireShapeParameterFinite(const std::string& name, double v) {
   if (!std::isfinite(v)) reject(name, "must be finite, got " + formatNumber(v));
 }
+// m: every place in a scenario lies within 1000 m of the origin (kMaxSceneCoordinate in scenario.h). A
+// larger size read as an area problem ("encloses no area (1e11 m^2)") or a non-finite area.
+constexpr double kMaxShapeSize = 1e3;
 void requireShapeParameterPositive(const std::string& name, double v) {
   requireShapeParameterFinite(name, v);
   if (!(v > 0.0)) reject(name, "must be > 0, got " + formatNumber(v));
+}
+void requireShapeSize(const std::string& name, double v) {
+  requireShapeParameterPositive(name, v);
+  if (v > kMaxShapeSize) reject(name, "must be <= 1000 m, got " + formatNumber(v) + " m");
 }
 
 void validatePoints(const ShapeSpec& spec, bool polygonal) {
@@ -735,14 +742,14 @@ Vec2 ClosedCurve::centroid() const {
 std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
   std::unique_ptr<ClosedCurve> curve;
   switch (spec.kind) {
-    case ShapeKind::Circle: requireShapeParameterPositive("radius", spec.radius); break;
+    case ShapeKind::Circle: requireShapeSize("radius", spec.radius); break;
     case ShapeKind::Ellipse:
-      requireShapeParameterPositive("a", spec.a);
-      requireShapeParameterPositive("b", spec.b);
+      requireShapeSize("a", spec.a);
+      requireShapeSize("b", spec.b);
       break;
     case ShapeKind::Superellipse:
-      requireShapeParameterPositive("a", spec.a);
-      requireShapeParameterPositive("b", spec.b);
+      requireShapeSize("a", spec.a);
+      requireShapeSize("b", spec.b);
       requireShapeParameterPositive("exponent", spec.exponent);
       // Beyond these the shape is a cross or a rectangle to rounding; below n = 0.0117 Gamma(1 + 2/n)
       // overflows.
@@ -750,7 +757,7 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
         reject("exponent", "must be in [0.1, 100], got " + formatNumber(spec.exponent));
       break;
     case ShapeKind::Star:
-      requireShapeParameterPositive("radius", spec.radius);
+      requireShapeSize("radius", spec.radius);
       if (spec.lobes < 2 || spec.lobes > kMaxStarLobes)
         reject("lobes", "must be in [2, 64], got " + std::to_string(spec.lobes));
       requireShapeParameterFinite("amplitude", spec.amplitude);
@@ -775,6 +782,21 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
     reject("center", "must be finite, got " + formatPoint(spec.center));
   requireShapeParameterFinite("rotation", spec.rotation);
   requireShapeParameterPositive("scale", spec.scale);
+  // The scaled shape's reach from its centre (a point list's from the origin of its points), m.
+  double reach = 0.0;
+  switch (spec.kind) {
+    case ShapeKind::Ellipse:
+    case ShapeKind::Superellipse: reach = std::max(spec.a, spec.b); break;
+    case ShapeKind::Star: reach = spec.radius * (1.0 + spec.amplitude); break;
+    case ShapeKind::Polygon:
+    case ShapeKind::BSpline:
+      for (const Vec2& p : spec.points) reach = std::max(reach, p.norm());
+      break;
+    default: reach = spec.radius;
+  }
+  if (!(spec.scale * reach <= kMaxShapeSize))
+    reject("scale", "makes the shape reach " + formatNumber(spec.scale * reach) +
+                        " m from its centre; at most 1000 m");
 
   const Pose pose = poseOf(spec);
   switch (spec.kind) {

@@ -609,6 +609,12 @@ private slots:
     row("star amplitude", doc(R"("object": {"shape": {"kind": "star", "amplitude": 1.5}})"), "object.shape",
         "amplitude: must be in [0, 1)");
     row("zero scale", doc(R"("target": {"scale": 0})"), "target", "scale: must be > 0");
+    // Sizes beyond the 1000 m scene name their parameter (1e12 read "encloses no area (1e11 m^2)", 1e300
+    // "the area is not finite", and a scale of 1e300 blamed a).
+    row("huge semi-axis", doc(R"("target": {"a_m": 1e12})"), "target", "a: must be <= 1000 m, got 1e+12 m");
+    row("absurd semi-axis", doc(R"("target": {"a_m": 1e300})"), "target", "a: must be <= 1000 m");
+    row("absurd scale", doc(R"("object": {"shape": {"scale": 1e300}})"), "object.shape",
+        "scale: makes the shape reach");
     row("superellipse exponent", doc(R"("target": {"kind": "superellipse", "exponent": -2})"), "target",
         "exponent: must be > 0");
     row("superellipse exponent tiny", doc(R"("target": {"kind": "superellipse", "exponent": 0.001})"),
