@@ -26,7 +26,7 @@ constexpr int kOk = 0, kRunFailed = 1, kBadInput = 2;
 
 void usage(std::ostream& out) {
   out << "usage: rheoshape-cli run SCENARIO.json --out DIR [--t-end S]\n"
-         "       rheoshape-cli paper --out DIR\n"
+         "       rheoshape-cli paper --out DIR [--t-end S]\n"
          "       rheoshape-cli validate SCENARIO.json\n"
          "       rheoshape-cli --version\n";
 }
@@ -135,6 +135,13 @@ int main(int argc, char** argv) {
   std::string out, file;
   double tEnd = -1.0;
   for (size_t k = 1; k < args.size(); ++k) {
+    if ((args[k] == "--out" || args[k] == "--t-end") &&
+        (command == "validate" || (args[k] == "--out" ? !out.empty() : tEnd > 0.0))) {
+      // validate runs nothing; a second --out or --t-end would silently override the first.
+      std::cerr << (command == "validate" ? "validate takes no " : "repeated ") << args[k] << "\n";
+      usage(std::cerr);
+      return kBadInput;
+    }
     if (args[k] == "--out" && k + 1 < args.size()) {
       out = args[++k];
     } else if (args[k] == "--t-end" && k + 1 < args.size()) {

@@ -60,6 +60,16 @@ private slots:
     QCOMPARE(v.exitCode, 0);
     QVERIFY(v.out.startsWith("rheoshape-cli "));
     QCOMPARE(runCli({}).exitCode, 2);
+    // Options that would be ignored or overridden are usage errors.
+    for (const QStringList& args :
+         {QStringList{"validate", scenarioPath("default.json"), "--out", "/tmp/x"},
+          QStringList{"validate", scenarioPath("default.json"), "--t-end", "1"},
+          QStringList{"run", scenarioPath("default.json"), "--out", "/tmp/a", "--out", "/tmp/b"},
+          QStringList{"run", scenarioPath("default.json"), "--out", "/tmp/a", "--t-end", "1", "--t-end",
+                      "2"}}) {
+      const Result r = runCli(args);
+      QVERIFY2(r.exitCode == 2 && r.err.contains("usage"), qPrintable(args.join(' ') + ": " + r.err));
+    }
     QCOMPARE(runCli({"frobnicate"}).exitCode, 2);
     QCOMPARE(runCli({"run", scenarioPath("default.json")}).exitCode, 2);  // --out missing
     QCOMPARE(runCli({"run", scenarioPath("default.json"), "--out", "/tmp/x", "--t-end", "abc"}).exitCode, 2);
