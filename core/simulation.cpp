@@ -30,7 +30,9 @@ namespace {
 constexpr int kDesiredPolygonPoints = 4096;  // chord error < 2e-8 m on the paper's shapes
 
 std::string armName(int c, const Contact& contact) {
-  return "arm " + std::to_string(c) + " (contact at " + formatNumber(contact.angleDeg, 4) + " deg)";
+  // The angle to a thousandth of a degree: an atan2 of a node on the x axis gives 7e-16 deg, not 0.
+  const double angle = std::round(contact.angleDeg * 1e3) * 1e-3;
+  return "arm " + std::to_string(c) + " (contact at " + formatNumber(angle == 0.0 ? 0.0 : angle, 4) + " deg)";
 }
 
 }  // namespace

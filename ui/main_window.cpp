@@ -421,8 +421,11 @@ void MainWindow::onRunLoaded() {
     ++runCounter_;
   currentRunLabel_ = label;
   scene_->setPickedContacts(plots_->pickedColors());
-  // The scenario runs now: an earlier "cannot start" is out of date (it stayed, even after a run).
-  if (statusBar()->currentMessage().startsWith(cannotStartPrefix())) statusBar()->clearMessage();
+  // The scenario runs now: an earlier "cannot start" or "run stopped" is out of date (it stayed, even
+  // after a run).
+  for (const QString& prefix : {cannotStartPrefix(), runStoppedPrefix()})
+    if (statusBar()->currentMessage().startsWith(prefix)) statusBar()->clearMessage();
+  if (scene_->content().error.startsWith(runStoppedPrefix())) scene_->setError(document_->preview().error);
 }
 
 void MainWindow::onProgress() {
@@ -436,8 +439,11 @@ void MainWindow::onStateChanged() {
   if (running) replay_->goLive();
   replay_->setFrames(&controller_->recording().frames, !running);
   scene_->setEditingEnabled(!running);
-  if (controller_->state() == SimulationController::State::Failed && !controller_->message().isEmpty())
-    statusBar()->showMessage(tr("Run stopped: %1").arg(controller_->message()));
+  if (controller_->state() == SimulationController::State::Failed && !controller_->message().isEmpty()) {
+    // In the scene as well: the status bar cuts a long message, and a menu's hints erase it.
+    statusBar()->showMessage(runStoppedPrefix() + controller_->message());
+    scene_->setError(runStoppedPrefix() + controller_->message());
+  }
 }
 
 namespace {

@@ -50,6 +50,8 @@ class MainWindow : public QMainWindow {
 public:
   /// How the status bar begins when the scenario cannot run (it goes once the scenario runs again).
   static QString cannotStartPrefix() { return tr("The run cannot start: "); }
+  /// How the status bar and the scene begin when a run failed (diverged) on the way.
+  static QString runStoppedPrefix() { return tr("Run stopped: "); }
   using RecoveryChooser = std::function<RecoveryChoice(const RecoveryOffer&)>;
 
   explicit MainWindow(QWidget* parent = nullptr);

@@ -179,6 +179,8 @@ private slots:
       const Result r = runCli(args);
       QVERIFY2(r.exitCode == 1, qPrintable(QString("exit %1, stderr: %2").arg(r.exitCode).arg(r.err)));
       QVERIFY2(r.err.contains("actuators") && r.err.contains("cannot reach"), qPrintable(r.err));
+      // The arm by its contact's angle, without round-off noise (it read "at 7.414e-16 deg").
+      QVERIFY2(r.err.contains("arm 0 (contact at 0 deg)"), qPrintable(r.err));
     }
     QVERIFY(!QFile::exists(dir.filePath("o/summary.json")));
   }

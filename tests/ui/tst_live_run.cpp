@@ -19,6 +19,7 @@
 #include <QStatusBar>
 #include <QTabBar>
 #include <QTabWidget>
+#include <QTemporaryDir>
 #include <QtTest>
 
 using namespace rheo;
@@ -190,6 +191,36 @@ private slots:
     typeParameter(w, QStringLiteral("tEnd"), QStringLiteral("0.02"));
     QTRY_COMPARE(controller->state(), SimulationController::State::Ready);
     QCOMPARE(controller->recording().samples.size(), std::size_t(1));
+  }
+
+  // A run that diverges says why in the scene too (the status bar cut the message, and a menu's hints
+  // erased it), with its record kept; a reset takes the message away.
+  void aDivergedRunSaysWhyInTheScene() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("wild.json"));
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({"format": "rheoshape-scenario", "version": 1,
+        "controller": {"kp_per_s2": 1e12, "kd_per_s": 1e-3},
+        "integrator": {"t_end_s": 5, "rel_tol": 1e-2, "abs_tol_m": 1e-3, "max_step_s": 0.5}})");
+    file.close();
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openFile(path, false));
+    SimulationController* controller = w.controller();
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Ready, 60000);
+    controller->setSpeed(0.0);
+    QTest::keyClick(&w, Qt::Key_F5);
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Failed, 60000);
+    const QString error = w.sceneView()->content().error;
+    QVERIFY2(error.startsWith(MainWindow::runStoppedPrefix()) && error.contains(controller->message()),
+             qPrintable(error));
+    QVERIFY(!controller->recording().samples.empty());  // what was recorded (t = 0 here) stays
+    QTest::keyClick(&w, Qt::Key_F8);  // Reset
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Ready, 60000);
+    QVERIFY2(w.sceneView()->content().error.isEmpty(), qPrintable(w.sceneView()->content().error));
+    QVERIFY(!w.statusBar()->currentMessage().startsWith(MainWindow::runStoppedPrefix()));
   }
 
   // A value the file format refuses (a largest step of 1 ns: at least 6e10 steps for 60 s) is refused
