@@ -81,12 +81,15 @@ using Json = nlohmann::ordered_json;
 
 // A 200 000-node mesh written by meshToJson is about 25 MB.
 constexpr std::size_t kMaxMeshBytes = 64u << 20;
-constexpr int kMaxMeshNesting = 16;  // levels of arrays and objects
+constexpr int kMaxMeshNesting = 16;              // levels of arrays and objects
 constexpr std::size_t kMaxElementsPerNode = 10;  // on average; a triangulation has under 3
 constexpr int kMaxElementsOfNode = 64;           // at one node
 
 Vec2 readPoint(const Json& v, const std::string& path) {
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+  if (v.is_array() && v.size() == 2)  // a pair with a coordinate that is no number: name that one
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!v[k].is_number()) fail(element(path, k), "expected a number in metres, got " + describe(v[k]));
+  if (!v.is_array() || v.size() != 2)
     fail(path, "expected [x, y] in metres (two numbers), got " + describe(v));
   Vec2 p(v[0].get<double>(), v[1].get<double>());
   if (!p.allFinite()) fail(path, "coordinates must be finite");

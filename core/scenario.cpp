@@ -270,7 +270,10 @@ const Json& toArray(const Json& v, const std::string& path) {
 }
 
 Vec2 toVec2(const Json& v, const std::string& path) {
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+  if (v.is_array() && v.size() == 2)  // a pair with a coordinate that is no number: name that one
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!v[k].is_number()) fail(element(path, k), "expected a number, got " + describe(v[k]));
+  if (!v.is_array() || v.size() != 2)
     fail(path, "expected [x, y] (two numbers), got " +
                    (v.is_array()
                         ? "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values")

@@ -611,6 +611,8 @@ private slots:
     row("zero scale", doc(R"("target": {"scale": 0})"), "target", "scale: must be > 0");
     // Sizes beyond the 1000 m scene name their parameter (1e12 read "encloses no area (1e11 m^2)", 1e300
     // "the area is not finite", and a scale of 1e300 blamed a).
+    row("centre coordinate a string", doc(R"("target": {"center_m": ["0", 0]})"), "target.center_m[0]",
+        "expected a number, got the string \"0\"");
     row("huge semi-axis", doc(R"("target": {"a_m": 1e12})"), "target", "a: must be <= 1000 m, got 1e+12 m");
     row("absurd semi-axis", doc(R"("target": {"a_m": 1e300})"), "target", "a: must be <= 1000 m");
     row("absurd scale", doc(R"("object": {"shape": {"scale": 1e300}})"), "object.shape",
@@ -1040,6 +1042,9 @@ private slots:
     row("nodes missing", R"({"elements": [], "boundary": []})", "nodes", "missing");
     row("nodes not an array", squareMeshWith("nodes", "5"), "nodes", "expected an array");
     row("too few nodes", squareMeshWith("nodes", "[[0, 0], [1, 0]]"), "nodes", "at least 3 nodes");
+    row("coordinate a string",
+        squareMeshWith("nodes", R"([[0, 0], [0.1, 0], [0.1, 0.1], ["0", 0.1], [0.05, 0.05]])"), "nodes[3][0]",
+        "expected a number in metres, got the string");
     row("node not a pair",
         squareMeshWith("nodes", "[[0, 0], [0.1, 0], [0.1, 0.1, 0], [0, 0.1], [0.05, 0.05]]"), "nodes[2]",
         "expected [x, y]");
