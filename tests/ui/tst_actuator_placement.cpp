@@ -3,6 +3,7 @@
 // Every change re-plans the targets, and the plan is checked against the planner called directly.
 #include "core/mesh.h"
 #include "core/planner.h"
+#include "type_into.h"
 #include "ui/main_window.h"
 #include "ui/scenario_document.h"
 #include "ui/scene_painter.h"
@@ -101,10 +102,7 @@ private slots:
     // A count typed into the spin box.
     auto* count = w.findChild<QSpinBox*>(QStringLiteral("actuatorCount"));
     QVERIFY(count);
-    count->setFocus();
-    count->selectAll();
-    QTest::keyClicks(count, QStringLiteral("18"));
-    QTest::keyClick(count, Qt::Key_Return);
+    typeInto(count, QStringLiteral("18"));
     QCOMPARE(doc->scenario().actuators.count, 18);
     QCOMPARE(doc->preview().contacts.size(), std::size_t(18));
     for (const Contact& c : doc->preview().contacts) QVERIFY(ellipseResidual(c.target, 0.05, 0.032) < 1e-9);
@@ -123,23 +121,17 @@ private slots:
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     ScenarioDocument* doc = w.document();
-    const auto enter = [](QSpinBox* box, int value) {
-      box->setFocus();
-      box->selectAll();
-      QTest::keyClicks(box, QString::number(value));
-      QTest::keyClick(box, Qt::Key_Return);
-    };
     clickTab(w.editorTabs(), 3);
     auto* boundary = w.findChild<QSpinBox*>(QStringLiteral("boundaryNodes"));
     QVERIFY(boundary);
-    enter(boundary, 20);
+    typeInto(boundary, QStringLiteral("20"));
     QCOMPARE(doc->scenario().mesh.boundaryNodes, 20);
     QCOMPARE(doc->scenario().actuators.count, 36);
     clickTab(w.editorTabs(), 2);
     auto* count = w.findChild<QSpinBox*>(QStringLiteral("actuatorCount"));
     QVERIFY(count);
     QCOMPARE(count->value(), 36);
-    enter(count, 20);
+    typeInto(count, QStringLiteral("20"));
     QCOMPARE(doc->scenario().actuators.count, 20);
     QCOMPARE(doc->preview().contacts.size(), std::size_t(20));
   }
@@ -225,10 +217,7 @@ private slots:
     for (const char* name : {"armL1", "armL2"}) {
       auto* box = w.findChild<QDoubleSpinBox*>(QString::fromLatin1(name));
       QVERIFY(box);
-      box->setFocus();
-      box->selectAll();
-      QTest::keyClicks(box, QStringLiteral("42.5"));
-      QTest::keyClick(box, Qt::Key_Return);
+      typeInto(box, QStringLiteral("42.5"));
     }
     QCOMPARE(doc->scenario().actuators.arm.l1, 0.0425);
     QCOMPARE(doc->scenario().actuators.arm.l2, 0.0425);

@@ -111,7 +111,8 @@ private slots:
              QByteArray::fromStdString(shapesCsv(reference)));
     auto summary =
         nlohmann::json::parse(readAll(QDir(out).filePath(QStringLiteral("summary.json"))).toStdString());
-    auto expected = nlohmann::json::parse(summaryJson(reference, RunInfo{reference.scenario().name, 0.0, {}}));
+    auto expected =
+        nlohmann::json::parse(summaryJson(reference, RunInfo{reference.scenario().name, 0.0, {}}));
     QVERIFY(summary["wall_s"].get<double>() > 0.0);
     summary.erase("wall_s");
     expected.erase("wall_s");

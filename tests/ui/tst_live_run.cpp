@@ -1,6 +1,7 @@
 // A run driven from the window: the end time typed into the parameters, F5 to run, and the live
 // plots checked against the engine run standalone; then the replay slider and the log axis.
 #include "core/simulation.h"
+#include "type_into.h"
 #include "ui/main_window.h"
 #include "ui/plots_panel.h"
 #include "ui/replay_bar.h"
@@ -33,10 +34,7 @@ void typeParameter(MainWindow& w, const QString& name, const QString& text) {
   QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(3).center());
   auto* box = w.findChild<QDoubleSpinBox*>(name);
   QVERIFY2(box, qPrintable(name));
-  box->setFocus();
-  box->selectAll();
-  QTest::keyClicks(box, text);
-  QTest::keyClick(box, Qt::Key_Return);
+  typeInto(box, text);
 }
 
 }  // namespace
@@ -178,10 +176,7 @@ private slots:
 
     auto* name = w.findChild<QLineEdit*>(QStringLiteral("scenarioName"));
     QVERIFY(name);
-    name->setFocus();
-    name->selectAll();
-    QTest::keyClicks(name, QStringLiteral("renamed"));
-    QTest::keyClick(name, Qt::Key_Return);
+    typeInto(name, QStringLiteral("renamed"));
     QCOMPARE(w.document()->scenario().name, std::string("renamed"));
     QTest::qWait(200);  // a reload would have answered by now
     QCOMPARE(controller->state(), SimulationController::State::Finished);
@@ -217,7 +212,7 @@ private slots:
     QVERIFY2(error.startsWith(MainWindow::runStoppedPrefix()) && error.contains(controller->message()),
              qPrintable(error));
     QVERIFY(!controller->recording().samples.empty());  // what was recorded (t = 0 here) stays
-    QTest::keyClick(&w, Qt::Key_F8);  // Reset
+    QTest::keyClick(&w, Qt::Key_F8);                    // Reset
     QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Ready, 60000);
     QVERIFY2(w.sceneView()->content().error.isEmpty(), qPrintable(w.sceneView()->content().error));
     QVERIFY(!w.statusBar()->currentMessage().startsWith(MainWindow::runStoppedPrefix()));

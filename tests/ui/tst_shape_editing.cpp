@@ -2,6 +2,7 @@
 // chosen from the kind box, a control point dragged on the canvas (one undo step restores it), the
 // area warning, the pose boxes, and CSV export and import of the points.
 #include "core/scenario.h"
+#include "type_into.h"
 #include "ui/main_window.h"
 #include "ui/scenario_document.h"
 #include "ui/scene_view.h"
@@ -32,12 +33,6 @@ void chooseKind(QComboBox* box, const QString& text) {
   QCOMPARE(box->currentText(), text);
 }
 
-void typeValue(QDoubleSpinBox* box, const QString& text) {
-  box->setFocus();
-  box->selectAll();
-  QTest::keyClicks(box, text);
-  QTest::keyClick(box, Qt::Key_Return);
-}
 QScrollArea* enclosingScrollArea(QWidget* field) {
   for (QWidget* p = field->parentWidget(); p; p = p->parentWidget())
     if (auto* scroll = qobject_cast<QScrollArea*>(p)) return scroll;
@@ -145,11 +140,11 @@ private slots:
     // shown as no difference, without a minus sign.
     auto* area = w.findChild<QLabel*>(QStringLiteral("desiredAreaLabel"));
     QVERIFY2(area->text().endsWith(QStringLiteral("(+0.0\u00a0%)")), qPrintable(area->text()));
-    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredRotation")), QStringLiteral("90"));
+    typeInto(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredRotation")), QStringLiteral("90"));
     QVERIFY(std::abs(doc->scenario().target.rotation - M_PI / 2.0) < 1e-15);
-    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredCenterX")), QStringLiteral("5"));
+    typeInto(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredCenterX")), QStringLiteral("5"));
     QCOMPARE(doc->scenario().target.center.x(), 0.005);
-    typeValue(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredScale")), QStringLiteral("1.2"));
+    typeInto(w.findChild<QDoubleSpinBox*>(QStringLiteral("desiredScale")), QStringLiteral("1.2"));
     QCOMPARE(doc->scenario().target.scale, 1.2);
     // Rotated a quarter turn, scaled 1.2 and moved 5 mm: every target lies on the ellipse with
     // the long semi-axis 1.2 * 0.05 vertical and the short 1.2 * 0.032 horizontal about (0.005, 0).
@@ -219,12 +214,7 @@ private slots:
     QUndoStack* undo = doc->undoStack();
     const int before = undo->count(), start = doc->scenario().actuators.count;
     QVERIFY(!doc->isDirty());
-    const auto enter = [count](const QString& text) {
-      count->setFocus();
-      count->selectAll();
-      QTest::keyClicks(count, text);
-      QTest::keyClick(count, Qt::Key_Return);
-    };
+    const auto enter = [count](const QString& text) { typeInto(count, text); };
     enter(QStringLiteral("24"));
     enter(QStringLiteral("18"));
     QCOMPARE(undo->count(), before + 2);
