@@ -27,9 +27,7 @@ SimulationWorker::SimulationWorker(std::mutex& simulationMutex, std::shared_ptr<
   sincePost_.start();
 }
 
-double SimulationWorker::endTime() const {
-  return simulation_ ? runEnd(simulation_->scenario()) : 0.0;
-}
+double SimulationWorker::endTime() const { return simulation_ ? runEnd(simulation_->scenario()) : 0.0; }
 
 void SimulationWorker::load(const Scenario& scenario, quint64 generation, quint64 command) {
   // A drag queues a load per mouse move; building all of them would lag behind. Only the newest
