@@ -1050,6 +1050,8 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDir) 
   return s;
 }
 
+void checkShape(const ShapeSpec& spec, const std::string& path) { validateShape(spec, path); }
+
 void checkScenario(const Scenario& scenario, const Mesh* mesh) {
   validateShape(scenario.initialShape, "object.shape");
   validateBeyondTheObject(scenario, mesh ? countsOf(*mesh) : meshCounts(scenario.mesh));

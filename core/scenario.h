@@ -175,6 +175,9 @@ Scenario loadScenario(const std::string& path);
 /// edited in memory (the GUI), which must stay savable and runnable. mesh: the scenario's mesh when the
 /// caller has it (a mesh file is not read again). Throws ScenarioError naming the field.
 void checkScenario(const Scenario& scenario, const Mesh* mesh = nullptr);
+/// Checks one shape as a scenario's `path` ("target", "object.shape"): its parameters, the scene's limits,
+/// a curve that does not cross itself and encloses an area. Throws ScenarioError naming the field.
+void checkShape(const ShapeSpec& spec, const std::string& path);
 /// Replaces the end time (s), as rheoshape-cli's --t-end does, and checks the integrator's fields again:
 /// the limits on samples, frames and steps depend on it. Throws ScenarioError naming the field.
 void setEndTime(Scenario& scenario, double tEnd);

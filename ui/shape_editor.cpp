@@ -261,14 +261,16 @@ double ShapeEditor::areaMismatch() const {
 }
 
 void ShapeEditor::updateArea() {
-  const double area = areaOf(spec_);
-  if (!std::isfinite(area)) {
-    QString error;
-    outlineOf(spec_, 8, &error);
-    area_->setText(tr("Area: (cannot be computed)"));
-    warning_->setText(tr("This shape is not valid: %1").arg(error));
+  // The scenario's own test: a polygon that crosses itself or lies 5 km away has an area, but the file
+  // refuses it, and an area and its mismatch were shown as for a sound shape.
+  try {
+    checkShape(spec_, role_ == Role::Initial ? "object.shape" : "target");
+  } catch (const std::exception& e) {
+    area_->setText(tr("Area: (not a valid shape)"));
+    warning_->setText(tr("This shape is not valid: %1").arg(QString::fromStdString(e.what())));
     return;
   }
+  const double area = areaOf(spec_);
   if (role_ == Role::Initial) {
     area_->setText(tr("Area: %1 mm\u00b2 (the object's area)").arg(area * 1e6, 0, 'f', 1));
     warning_->clear();

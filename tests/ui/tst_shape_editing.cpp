@@ -188,6 +188,20 @@ private slots:
     QCOMPARE(doc->scenario().target.points.size(), std::size_t(4));
     QVERIFY((doc->scenario().target.points[0] - Vec2(0.052, -0.001)).norm() < 1e-15);
     QVERIFY(std::abs(areaOf(doc->scenario().target) - 0.005) < 1e-15);
+    // A polygon that crosses itself has a shoelace area, but the file refuses it: the editor says so
+    // instead of showing an area and its mismatch.
+    Scenario crossed = doc->scenario();
+    crossed.target.points = {Vec2(0, 0), Vec2(0, 0.02), Vec2(0.05, 0), Vec2(0.05, 0.05)};  // lobes unequal
+    doc->edit(crossed, QStringLiteral("bow tie"));
+    auto* warning = editor->findChild<QLabel*>(QStringLiteral("desiredAreaWarning"));
+    QVERIFY(warning);
+    QVERIFY2(warning->text().contains(QStringLiteral("not valid")) &&
+                 warning->text().contains(QStringLiteral("crosses itself")),
+             qPrintable(warning->text()));
+    QCOMPARE(editor->findChild<QLabel*>(QStringLiteral("desiredAreaLabel"))->text(),
+             QStringLiteral("Area: (not a valid shape)"));
+    doc->undoStack()->undo();
+    QVERIFY(!warning->text().contains(QStringLiteral("not valid")));
     // A broken file is refused with the line at fault; the shape stays.
     const QString bad = dir.filePath(QStringLiteral("bad.csv"));
     QFile out(bad);
