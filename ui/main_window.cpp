@@ -314,7 +314,8 @@ void MainWindow::onScenarioChanged() {
   // (renaming a finished run threw it away, and Export all then wrote the new run's t = 0 only).
   Scenario renamed = controller_->scenario();
   renamed.name = document_->scenario().name;
-  if (renamed.name != controller_->scenario().name && sameScenario(renamed, document_->scenario())) {
+  if (controller_->generation() > 0 && renamed.name != controller_->scenario().name &&
+      sameScenario(renamed, document_->scenario())) {  // (before any load there is no run to keep)
     controller_->rename(renamed.name);
     refreshEditors();
     rebuildSceneContent();
