@@ -68,6 +68,12 @@ void zipRings(const std::vector<int>& inner, const std::vector<int>& outer,
 
 }  // namespace
 
+double coincidenceDistance(const std::vector<Vec2>& nodes) {
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : nodes) box.extend(p);
+  return 1e-9 * box.diagonal().norm();
+}
+
 Mesh generateMesh(const ClosedCurve& curve, const MeshSpec& spec) {
   if (spec.boundaryNodes < 3) throw ScenarioError("object.mesh.boundary_nodes", "needs at least 3 nodes");
   for (size_t r = 0; r < spec.ringNodes.size(); ++r)
@@ -107,12 +113,9 @@ Mesh generateMesh(const ClosedCurve& curve, const MeshSpec& spec) {
   }
   mesh.elements.reserve(edges.size());
   for (const auto& [i, j] : edges) mesh.elements.push_back({i, j});
-  // An element between two nodes at one place has no direction, and its force divides by its length:
-  // a shape too thin for its rings (a superellipse of exponent 0.1 is nearly a cross) would pass here and
-  // fail at the run's first step. The same test as a mesh file's (core/mesh_io.cpp).
-  Eigen::AlignedBox2d box;
-  for (const Vec2& p : mesh.nodes) box.extend(p);
-  const double coincident = 1e-9 * box.diagonal().norm();
+  // A shape too thin for its rings (a superellipse of exponent 0.1 is nearly a cross) puts two nodes at
+  // one place; it would pass here and fail at the run's first step. The same test as a mesh file's.
+  const double coincident = coincidenceDistance(mesh.nodes);
   for (const auto& [i, j] : mesh.elements) {
     const Vec2 a = mesh.nodes[static_cast<std::size_t>(i)], b = mesh.nodes[static_cast<std::size_t>(j)];
     if ((a - b).norm() <= coincident)

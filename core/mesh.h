@@ -21,6 +21,9 @@ struct Mesh {
   std::vector<Vec2> boundaryPolygon(const std::vector<Vec2>& positions) const;
 };
 
+/// Two nodes closer than this are at one place, m: an element between them would have no direction,
+/// and the element force divides by its length (1e-9 of the nodes' bounding box, for any mesh's size).
+double coincidenceDistance(const std::vector<Vec2>& nodes);
 /// Meshes the inside of a closed curve: spec.boundaryNodes nodes equidistant in arc length on the
 /// curve (the first at sigma = 0), rings of spec.ringNodes nodes on copies of the curve scaled about
 /// its centroid, a centre node, and the edges of a triangulation between consecutive rings as

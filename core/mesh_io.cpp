@@ -171,11 +171,9 @@ Mesh parseMeshJson(const std::string& jsonText) {
   }
   const std::size_t n = mesh.nodes.size();
 
-  // Two nodes closer than this (relative to the mesh's size) would give an element without a
-  // direction, and the element force divides by its length.
-  Eigen::AlignedBox2d box;
+  const double coincident = coincidenceDistance(mesh.nodes);
+  Eigen::AlignedBox2d box;  // for the area test below
   for (const Vec2& p : mesh.nodes) box.extend(p);
-  const double coincident = 1e-9 * box.diagonal().norm();
 
   const Json& elements = requireArray(doc, "elements");
   if (elements.empty()) fail("elements", "a mesh needs at least one element");
