@@ -207,7 +207,8 @@ private slots:
     QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Ready, 60000);
     controller->setSpeed(0.0);
     QTest::keyClick(&w, Qt::Key_F5);
-    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Failed, 60000);
+    // About 3 s here, over a minute under the sanitizers: CVODE cuts the step down to its minimum first.
+    QTRY_COMPARE_WITH_TIMEOUT(controller->state(), SimulationController::State::Failed, 600000);
     const QString error = w.sceneView()->content().error;
     QVERIFY2(error.startsWith(MainWindow::runStoppedPrefix()) && error.contains(controller->message()),
              qPrintable(error));
