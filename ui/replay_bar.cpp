@@ -11,13 +11,15 @@ ReplayBar::ReplayBar(QWidget* parent) : QWidget(parent) {
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setObjectName(QStringLiteral("replaySlider"));
   slider_->setToolTip(tr("Replay: drag to scrub the recorded frames"));
+  slider_->setAccessibleName(tr("Replay"));
+  // The scene's column is narrow at the window's smallest (about 370 px): a caption and a 190 px label left
+  // the slider about 30 px. The label holds its longest usual text, so that scrubbing does not move it.
   label_ = new QLabel(this);
-  label_->setMinimumWidth(190);
+  label_->setMinimumWidth(label_->fontMetrics().horizontalAdvance(tr("replay 0000/0000, t = 00.00 s")));
   live_ = new QPushButton(tr("Live"), this);
   live_->setToolTip(tr("Show the latest state again"));
   auto* layout = new QHBoxLayout(this);
   layout->setContentsMargins(6, 2, 6, 2);
-  layout->addWidget(new QLabel(tr("Replay"), this));
   layout->addWidget(slider_, 1);
   layout->addWidget(label_);
   layout->addWidget(live_);
@@ -68,12 +70,12 @@ void ReplayBar::showFrame(int index) {
 void ReplayBar::updateLabel() {
   const int n = frames_ ? static_cast<int>(frames_->size()) : 0;
   if (current_ && frames_ && *current_ < n) {
-    label_->setText(tr("frame %1/%2, t = %3 s")
+    label_->setText(tr("replay %1/%2, t = %3 s")
                         .arg(*current_ + 1)
                         .arg(n)
                         .arg((*frames_)[static_cast<std::size_t>(*current_)].t, 0, 'f', 2));
   } else {
-    label_->setText(n > 0 ? tr("live (%1 frames)").arg(n) : tr("no frames yet"));
+    label_->setText(n > 0 ? tr("live, %1 frames to replay").arg(n) : tr("no frames to replay yet"));
   }
 }
 
