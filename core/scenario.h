@@ -146,8 +146,8 @@ struct Scenario {
 
 // Limits that scenario files and mesh files share (docs/scenario-format.md, "Limits").
 constexpr long long kMaxMeshNodes = 200000;  // nodes in a mesh, generated or from a file
-constexpr double kMaxSceneCoordinate = 1e3;  // m, |x| and |y| of any place in a scenario or mesh file
-constexpr double kMaxAngleDeg = 3600.0;      // deg, |rotation_deg| and |first_angle_deg|: ten turns
+// kMaxSceneCoordinate (m, |x| and |y| of any place in a scenario or mesh file) is in core/shape.h.
+constexpr double kMaxAngleDeg = 3600.0;  // deg, |rotation_deg| and |first_angle_deg|: ten turns
 
 /// A scenario that cannot be used. field() is the JSON path of the culprit, e.g. "material.plant.k1_N_per_m".
 class ScenarioError : public std::runtime_error {

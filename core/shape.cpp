@@ -486,16 +486,15 @@ std::string formatPoint(const Vec2& p) {
 void requireShapeParameterFinite(const std::string& name, double v) {
   if (!std::isfinite(v)) reject(name, "must be finite, got " + formatNumber(v));
 }
-// m: every place in a scenario lies within 1000 m of the origin (kMaxSceneCoordinate in scenario.h). A
-// larger size read as an area problem ("encloses no area (1e11 m^2)") or a non-finite area.
-constexpr double kMaxShapeSize = 1e3;
 void requireShapeParameterPositive(const std::string& name, double v) {
   requireShapeParameterFinite(name, v);
   if (!(v > 0.0)) reject(name, "must be > 0, got " + formatNumber(v));
 }
 void requireShapeSize(const std::string& name, double v) {
   requireShapeParameterPositive(name, v);
-  if (v > kMaxShapeSize) reject(name, "must be <= 1000 m, got " + formatNumber(v) + " m");
+  // Every place in a scenario lies within 1000 m of the origin; a larger size read as an area problem
+  // ("encloses no area (1e11 m^2)") or a non-finite area.
+  if (v > kMaxSceneCoordinate) reject(name, "must be <= 1000 m, got " + formatNumber(v) + " m");
 }
 
 void validatePoints(const ShapeSpec& spec, bool polygonal) {
@@ -794,7 +793,7 @@ std::unique_ptr<ClosedCurve> makeCurve(const ShapeSpec& spec) {
       break;
     default: reach = spec.radius;
   }
-  if (!(spec.scale * reach <= kMaxShapeSize))
+  if (!(spec.scale * reach <= kMaxSceneCoordinate))
     reject("scale", "makes the shape reach " + formatNumber(spec.scale * reach) +
                         " m from its centre; at most 1000 m");
 

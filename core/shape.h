@@ -21,6 +21,9 @@ bool shapeKindFromString(const std::string& name, ShapeKind* kind);
 constexpr double kMinSuperellipseExponent = 0.1, kMaxSuperellipseExponent = 100.0;
 constexpr int kMaxStarLobes = 64;
 constexpr int kMaxBSplineDegree = 11;
+// m, |x| and |y| of any place in a scenario or mesh file, and a shape's largest size
+// (docs/scenario-format.md, "Limits"); here because makeCurve checks sizes against it too.
+constexpr double kMaxSceneCoordinate = 1e3;
 
 /// A plain description of a shape, as stored in a scenario. Defaults: the paper's circle (d = 0.08 m).
 struct ShapeSpec {

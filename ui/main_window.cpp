@@ -314,22 +314,20 @@ void MainWindow::onScenarioChanged() {
   // (renaming a finished run threw it away, and Export all then wrote the new run's t = 0 only).
   Scenario renamed = controller_->scenario();
   renamed.name = document_->scenario().name;
-  if (controller_->generation() > 0 && renamed.name != controller_->scenario().name &&
-      sameScenario(renamed, document_->scenario())) {  // (before any load there is no run to keep)
-    controller_->rename(renamed.name);
-    refreshEditors();
-    rebuildSceneContent();
-    updatePreviewStatus();
-    return;
-  }
-  // A changed scenario is a new run; the old one stays in the plots (onRunLoaded). Loading it first
-  // clears the old run's state, so the scene shows the new rest state: the last state of a pick and
-  // place (its object at the place pose) widened the view fitted when the next file was opened.
-  replay_->goLive();
+  const bool onlyRenamed = controller_->generation() > 0 && renamed.name != controller_->scenario().name &&
+                           sameScenario(renamed, document_->scenario());  // (before any load: no run)
   // Shaping and pick and place have different scenes (a pick and place's tray and place pose lay off
   // the view fitted to a shaping scene): a change of kind fits the view again, as opening a file does.
   const bool otherKind = controller_->scenario().type != document_->scenario().type;
-  controller_->load(document_->scenario());
+  if (onlyRenamed) {
+    controller_->rename(renamed.name);
+  } else {
+    // A changed scenario is a new run; the old one stays in the plots (onRunLoaded). Loading it first
+    // clears the old run's state, so the scene shows the new rest state: the last state of a pick and
+    // place (its object at the place pose) widened the view fitted when the next file was opened.
+    replay_->goLive();
+    controller_->load(document_->scenario());
+  }
   refreshEditors();
   rebuildSceneContent();
   if (otherKind) scene_->fitToView();
