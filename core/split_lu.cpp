@@ -1,21 +1,16 @@
 #include "core/split_lu.h"
 
 #include "core/lu_soundness.h"
-#include "core/usable_cores.h"
+#include "core/two_threads.h"
 
 #include <camd.h>
 #include <klu.h>
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <exception>
 #include <functional>
 #include <limits>
-#include <system_error>
-#include <thread>
 #include <utility>
 
 namespace rheo {
@@ -81,69 +76,6 @@ struct SplitLu::Dense {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::VectorXd rhs, x;
   std::vector<int> diagonalAt;  // position of K(S_a, S_a) in K's values (half 1 borders with it only)
-};
-
-// A second thread that runs half 1 while the caller runs half 0. A solve's halves take tenths of a
-// millisecond, and a hand-off through a mutex and condition variables cost about 25 us of that on the
-// CI machine kind; so each side first spins on the hand-off's counter for up to 0.1 ms (1 us a hand-off)
-// and only then sleeps on it (C++20 atomic wait, a futex).
-struct SplitLu::Worker {
-  std::atomic<unsigned> posted{0}, done{0};  // jobs handed to the worker, jobs it finished
-  std::atomic<bool> stop{false};
-  const std::function<void(int)>* job = nullptr;
-  std::thread thread;
-
-  Worker() : thread([this] { loop(); }) {}
-  ~Worker() {
-    stop = true;
-    posted.fetch_add(1);
-    posted.notify_one();
-    thread.join();
-  }
-  // Until the counter leaves `from`, spinning first.
-  static unsigned awaitChange(const std::atomic<unsigned>& counter, unsigned from) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
-    for (;;) {
-      const unsigned now = counter.load(std::memory_order_acquire);
-      if (now != from) return now;
-      if (std::chrono::steady_clock::now() > until) break;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-    }
-    counter.wait(from, std::memory_order_acquire);
-    return counter.load(std::memory_order_acquire);
-  }
-  void loop() {
-    unsigned seen = 0;
-    for (;;) {
-      seen = awaitChange(posted, seen);
-      if (stop) return;
-      try {
-        (*job)(1);
-      } catch (...) {  // handed to the caller once both halves have ended
-        failure = std::current_exception();
-      }
-      done.store(seen, std::memory_order_release);
-      done.notify_one();
-    }
-  }
-  // Half 0 here, half 1 on the worker; returns (or throws what either threw) once both have ended.
-  void runBoth(const std::function<void(int)>& f) {
-    job = &f;
-    const unsigned ticket = posted.fetch_add(1, std::memory_order_acq_rel) + 1;
-    posted.notify_one();
-    std::exception_ptr own;
-    try {
-      f(0);
-    } catch (...) {
-      own = std::current_exception();
-    }
-    for (unsigned d = done.load(std::memory_order_acquire); d != ticket;) d = awaitChange(done, d);
-    if (own) std::rethrow_exception(own);
-    if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
-  }
-  std::exception_ptr failure;  // the worker's, published by `done`
 };
 
 SplitLu::SplitLu() : schur_(std::make_unique<Dense>()) {
@@ -265,12 +197,7 @@ std::unique_ptr<SplitLu> SplitLu::analyse(int n, const std::vector<int>& columnS
     if (at == end || *at != j) return nullptr;  // half 1 borders with K's diagonal on S
     d.diagonalAt.push_back(static_cast<int>(at - rows.begin()));
   }
-  if (usableCores() > 1) {
-    try {
-      best->worker_ = std::make_unique<Worker>();
-    } catch (const std::system_error&) {  // no thread to be had: the halves one after the other
-    }
-  }
+  best->threads_ = std::make_unique<TwoThreads>();
   return best;
 }
 
@@ -353,7 +280,7 @@ SplitLu::Outcome SplitLu::factor(const double* values, bool checkGrowth) {
   const std::function<void(int)> job = [&](int h) {
     halves_[h]->outcome = factorHalf(h, values, checkGrowth);
   };
-  runHalves(job);
+  threads_->run(job);
   for (const auto& half : halves_)
     if (half->outcome == Outcome::Refused) return Outcome::Refused;
   for (const auto& half : halves_)
@@ -414,17 +341,8 @@ void SplitLu::backHalf(int h, double* b) {
   for (int k = 0; k < nd; ++k) b[half.unknowns[q[k]]] = half.y[k];
 }
 
-void SplitLu::runHalves(const std::function<void(int)>& job) {
-  if (worker_) {
-    worker_->runBoth(job);
-  } else {
-    job(0);
-    job(1);
-  }
-}
-
 void SplitLu::solve(double* b) {
-  runHalves([&](int h) { forwardHalf(h, b); });
+  threads_->run([&](int h) { forwardHalf(h, b); });
   Dense& d = *schur_;
   const int ns = static_cast<int>(separator_.size());
   d.rhs.resize(ns);
@@ -435,7 +353,7 @@ void SplitLu::solve(double* b) {
     for (int k = 0; k < ns; ++k) d.rhs[p[nd + k] - nd] += half->scale(nd + k) * half->y[nd + k];
   }
   d.x = d.lu.solve(d.rhs);
-  runHalves([&](int h) { backHalf(h, b); });
+  threads_->run([&](int h) { backHalf(h, b); });
   for (int a = 0; a < ns; ++a) b[separator_[a]] = d.x[a];
 }
 

@@ -22,6 +22,8 @@
 
 namespace rheo {
 
+class TwoThreads;
+
 class SplitLu {
 public:
   /// A split of the n x n pattern (CSC, sorted rows), or null when the graph has no separator small
@@ -54,18 +56,16 @@ public:
 
 private:
   struct Half;
-  struct Worker;
   SplitLu();
   Outcome factorHalf(int half, const double* values, bool checkGrowth);
   static void extractTrailing(Half& half);
   static double dGrowth(const Half& half);
-  void runHalves(const std::function<void(int)>& job);  // on both threads, or one after the other
   void forwardHalf(int half, const double* b);
   void backHalf(int half, double* b);
 
   std::vector<int> separator_;  // K's index of each separator unknown
   std::unique_ptr<Half> halves_[2];
-  std::unique_ptr<Worker> worker_;  // runs the second half when the machine has a second core
+  std::unique_ptr<TwoThreads> threads_;  // the halves' factorisations and solves
   struct Dense;
   std::unique_ptr<Dense> schur_;
 };

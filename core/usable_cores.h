@@ -1,6 +1,6 @@
 #pragma once
 // How many cores this process can keep busy at once: its affinity mask, capped by the CPU limits of its
-// cgroup and the cgroups above it (v2, or v1's cpu controller). SplitLu starts its second thread only when
+// cgroup and the cgroups above it (v2, or v1's cpu controller). TwoThreads starts its second thread only when
 // there are two: its hand-offs spin briefly, which on one core would only steal time from the other half.
 #include <string>
 #include <string_view>
