@@ -80,7 +80,9 @@ BENCHMARK_CAPTURE(wholeRun, task2_ellipse_nominal_200s, "paper-task2-ellipse-nom
 // Wall time per simulated second on finer meshes of the paper's disc (Set 1 ellipse, 36 points):
 //  - over the first 2 s, the transient, the hardest part of a run (steps of 1e-4 ... 1e-2 s);
 //  - over the whole 60 s run, as a user running the scenario sees it.
-void perSimulatedSecond(benchmark::State& state, double tEnd) {
+// direct: the reduced Newton systems by LU on every mesh (EngineChecks::directK), for comparison with
+// the multigrid that large meshes get by default.
+void perSimulatedSecond(benchmark::State& state, double tEnd, bool direct = false) {
   rheo::Scenario s = bundled("paper-set1-ellipse-n36.json");
   fineDisc(s, static_cast<int>(state.range(0)));
   s.integrator.tEnd = tEnd;
@@ -88,7 +90,9 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
   long steps = 0;
   std::string statistics;
   for (auto _ : state) {
-    rheo::Simulation sim(s, kBatch);
+    rheo::EngineChecks checks;
+    checks.directK = direct;
+    rheo::Simulation sim(s, kBatch, checks);
     nodes = sim.mesh().nodeCount();
     sim.run();
     steps = sim.steps();
@@ -104,13 +108,15 @@ void perSimulatedSecond(benchmark::State& state, double tEnd) {
       benchmark::Counter(tEnd, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void meshSizes(benchmark::internal::Benchmark* b) {
-  for (int nodes : {145, 1000, 5000, 20000}) b->Arg(nodes);
+  for (int nodes : {145, 1000, 2000, 5000, 10000, 20000}) b->Arg(nodes);
   // Real time: on large meshes the factorisations run on two threads (core/split_lu.h), and the
   // rates would otherwise come from the main thread's CPU time.
   b->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 }
 BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s, 2.0)->Apply(meshSizes);
 BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s, 60.0)->Apply(meshSizes);
+BENCHMARK_CAPTURE(perSimulatedSecond, transient_2s_lu, 2.0, true)->Apply(meshSizes);
+BENCHMARK_CAPTURE(perSimulatedSecond, whole_run_60s_lu, 60.0, true)->Apply(meshSizes);
 
 // The GUI's path: advance by a fixed 1/60 s of simulated time per frame (real-time playback).
 void interactiveFrame(benchmark::State& state) {

@@ -6,6 +6,7 @@
 #include "core/format_number.h"
 #include "core/gripper_geometry.h"
 #include "core/gripper_path.h"
+#include "core/reduced_newton_solver.h"
 #include "core/stiff_integrator.h"
 
 #include <algorithm>
@@ -178,6 +179,7 @@ PickAndPlaceEngine::PickAndPlaceEngine(const Scenario& sc, SetupMode mode, const
   // The dough has the mechanical structure the reduced Newton solve needs (the fingers' loads do not
   // enter the Jacobian): 2N unknowns instead of 4N + NE.
   options.secondOrderSize = checks.wholeNewton ? 0 : 2 * mesh_.nodeCount();
+  options.multigridFromUnknowns = checks.directK ? 0 : ReducedNewtonSolver::kMultigridFromUnknowns;
   Dough* dough = dough_.get();
   const double nodeMass = scenario_.plant.nodeMass;
   dough_->integrator = std::make_unique<StiffIntegrator>(

@@ -1,5 +1,6 @@
 #include "core/reduced_newton_solver.h"
 
+#include "core/aggregation_multigrid.h"
 #include "core/lu_soundness.h"
 #include "core/split_lu.h"
 
@@ -22,8 +23,13 @@ struct ReducedNewtonSolver::Klu {
   }
 };
 
-ReducedNewtonSolver::ReducedNewtonSolver(int n, bool splitLargeK)
-    : n_(n), klu_(std::make_unique<Klu>()), splitLargeK_(splitLargeK) {}
+ReducedNewtonSolver::ReducedNewtonSolver(int n, bool splitLargeK, std::vector<double> points,
+                                         int multigridFrom)
+    : n_(n),
+      klu_(std::make_unique<Klu>()),
+      splitLargeK_(splitLargeK),
+      points_(std::move(points)),
+      multigridFrom_(multigridFrom) {}
 ReducedNewtonSolver::~ReducedNewtonSolver() = default;
 
 bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
@@ -142,6 +148,10 @@ bool ReducedNewtonSolver::analyse(const Eigen::Map<const Sparse>& J) {
   if (klu.numeric) klu_free_numeric(&klu.numeric, &klu.common);
   if (klu.symbolic) klu_free_symbolic(&klu.symbolic, &klu.common);
   split_ = splitLargeK_ ? SplitLu::analyse(n_, kp_, ki_) : nullptr;
+  multigrid_ = multigridFrom_ > 0 && n_ >= multigridFrom_ && static_cast<int>(points_.size()) == n_
+                   ? AggregationMultigrid::analyse(n_, kp_, ki_, points_)
+                   : nullptr;
+  multigridSet_ = false;
   // K whole is analysed when it is first factored whole: a split K may never be.
   if (!split_ && !analyseWholeK()) return false;
   splitFactored_ = false;
@@ -195,7 +205,9 @@ bool ReducedNewtonSolver::factor(double gamma) {
       for (int jj = 0; jj < width; ++jj) kx_[kRow[jj]] -= w * msvValue_[s.msvBegin + jj];
     }
   }
-  factored_ = factorK();
+  // The multigrid when it can serve this K (its block inverses and coarsest matrix regular); the LU else.
+  multigridSet_ = multigrid_ && multigrid_->setValues(kx_.data());
+  factored_ = multigridSet_ || factorK();
   return factored_;
 }
 
@@ -264,7 +276,29 @@ bool ReducedNewtonSolver::analyseWholeK() {
   return klu.symbolic != nullptr;
 }
 
-void ReducedNewtonSolver::solve(double* r) const {
+// K d_v = dv_ in place: by the multigrid after its setup, by the LU otherwise, and by the LU after all when
+// the iteration does not converge. False when that LU is singular.
+bool ReducedNewtonSolver::solveK() {
+  if (multigridSet_) {
+    rhsK_.assign(dv_.begin(), dv_.end());
+    const bool converged = multigrid_->solve(dv_.data(), multigridTolerance_, multigridIterations_);
+    ++multigridCounts_.solves;
+    multigridCounts_.iterations += multigrid_->lastIterations();
+    if (converged) return true;
+    ++multigridCounts_.fallbacks;  // this K by LU, for the rest of its solves too
+    multigridSet_ = false;
+    factored_ = factorK();
+    if (!factored_) return false;
+    dv_ = rhsK_;
+  }
+  if (splitFactored_)
+    split_->solve(dv_.data());
+  else
+    klu_solve(klu_->symbolic, klu_->numeric, n_, 1, dv_.data(), &klu_->common);
+  return true;
+}
+
+bool ReducedNewtonSolver::solve(double* r) {
   const int n = n_;
   const double gamma = gamma_;
   double* rx = r;
@@ -283,10 +317,7 @@ void ReducedNewtonSolver::solve(double* r) const {
     for (int q = vsRowStart_[i]; q < vsRowStart_[i + 1]; ++q) vs += vsRowValue_[q] * w_[vsState_[q]];
     dv_[i] = rv[i] + gamma * vx + vs;
   }
-  if (splitFactored_)
-    split_->solve(dv_.data());
-  else
-    klu_solve(klu_->symbolic, klu_->numeric, n, 1, dv_.data(), &klu_->common);
+  if (!solveK()) return false;
   // d_s = D^-1 (t + gamma (gamma J_sx + J_sv) d_v);  d_x = r_x + gamma d_v
   for (size_t k = 0; k < states_.size(); ++k) {
     double sum = 0.0;
@@ -297,6 +328,7 @@ void ReducedNewtonSolver::solve(double* r) const {
     rx[i] += gamma * dv_[i];
     rv[i] = dv_[i];
   }
+  return true;
 }
 
 }  // namespace rheo

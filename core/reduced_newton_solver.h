@@ -20,6 +20,7 @@
 
 namespace rheo {
 
+class AggregationMultigrid;
 class SplitLu;
 
 class ReducedNewtonSolver {
@@ -28,7 +29,11 @@ public:
 
   /// n: number of positions (= velocities); the rest of the state are internal states. splitLargeK:
   /// factor a large K as two halves on two threads (core/split_lu.h); false for comparisons.
-  explicit ReducedNewtonSolver(int n, bool splitLargeK = true);
+  /// points: the positions' rest values when they are planar points (x0 y0 x1 y1 ..., m), or empty. With
+  /// them a K of at least multigridFrom unknowns (0: none) is solved by multigrid-preconditioned GMRES
+  /// (core/aggregation_multigrid.h) instead of an LU.
+  explicit ReducedNewtonSolver(int n, bool splitLargeK = true, std::vector<double> points = {},
+                               int multigridFrom = 0);
   ~ReducedNewtonSolver();
   ReducedNewtonSolver(const ReducedNewtonSolver&) = delete;
   ReducedNewtonSolver& operator=(const ReducedNewtonSolver&) = delete;
@@ -38,10 +43,33 @@ public:
   bool setJacobian(const Eigen::Map<const Sparse>& J);
   /// Forms and factors K for A = I - gamma J with the last Jacobian. False when K is singular.
   bool factor(double gamma);
-  /// Solves A d = r in place (r in, d out) for the A of the last factor().
-  void solve(double* r) const;
+  /// Solves A d = r in place (r in, d out) for the A of the last factor(). False when K had to be
+  /// factored after all (an iterative solve did not converge) and was singular.
+  bool solve(double* r);
   /// The last factorisation of K was of two halves (core/split_lu.h): a large mesh, the split sound.
   bool splitsK() const { return splitFactored_; }
+  /// The last setup was the multigrid's, not an LU.
+  bool iteratesK() const { return multigridSet_; }
+
+  /// The iterative solves so far: how many, their GMRES iterations, and the setups whose K was factored
+  /// after all because a solve did not reach the tolerance in kMultigridIterations.
+  struct MultigridCounts {
+    long solves = 0, iterations = 0, fallbacks = 0;
+  };
+  const MultigridCounts& multigridCounts() const { return multigridCounts_; }
+  /// Other limits than kMultigridTolerance and kMultigridIterations (for tests: a solve that cannot
+  /// converge exercises the fall-back to the LU).
+  void setMultigridLimits(double relTol, int iterations) {
+    multigridTolerance_ = relTol;
+    multigridIterations_ = iterations;
+  }
+  /// The multigrid's residual tolerance, relative to the right-hand side (2-norm), and its iteration limit.
+  /// In the 19 927-node transient a tolerance of 1e-3 takes about as many steps, Newton iterations and
+  /// setups as the LU (203, 362 and 40 against 192, 339 and 38); 1e-2 took 370-386 Newton iterations.
+  static constexpr double kMultigridTolerance = 1e-3;
+  /// The engines' threshold for the multigrid (docs/performance.md, "Finer meshes").
+  static constexpr int kMultigridFromUnknowns = 10000;
+  static constexpr int kMultigridIterations = 30;
 
 private:
   // Where the entries of J go; positions are indices into J's value array.
@@ -63,6 +91,7 @@ private:
   bool analyse(const Eigen::Map<const Sparse>& J);
   bool factorK();
   bool analyseWholeK();  // KLU's symbolic analysis of K's pattern
+  bool solveK();
 
   int n_;
   std::int64_t nonZeros_ = -1;            // J's, at analysis
@@ -81,6 +110,13 @@ private:
   bool splitLargeK_;
   std::unique_ptr<SplitLu> split_;  // K in two halves (large meshes), while the split can serve K
   bool splitFactored_ = false;      // the current factors are split_'s
+  std::vector<double> points_;      // the positions' rest values, for the multigrid's rigid motions
+  int multigridFrom_ = 0;
+  std::unique_ptr<AggregationMultigrid> multigrid_;
+  bool multigridSet_ = false;  // the last setup was the multigrid's: solves iterate, no factors yet
+  MultigridCounts multigridCounts_;
+  double multigridTolerance_ = kMultigridTolerance;
+  int multigridIterations_ = kMultigridIterations;
 
   // Values of the last Jacobian and factorisation.
   std::vector<double> j_;  // J's values
@@ -94,10 +130,11 @@ private:
   std::vector<int> vxRowStart_, vxCol_, vsRowStart_, vsState_;
   std::vector<std::int64_t> vxAt_, vsAt_;  // positions in J, in CSR order
   std::vector<double> vxRowValue_, vsRowValue_, sxValue_;
-  mutable std::vector<double> w_;  // gamma D^-1 t, per internal state
-  std::vector<double> dInv_;       // 1 / (1 - gamma J_ss,kk)
-  std::vector<double> msvValue_;   // gamma J_sx + J_sv, merged per row
-  mutable std::vector<double> t_, dv_;
+  std::vector<double> w_;         // gamma D^-1 t, per internal state
+  std::vector<double> dInv_;      // 1 / (1 - gamma J_ss,kk)
+  std::vector<double> msvValue_;  // gamma J_sx + J_sv, merged per row
+  std::vector<double> t_, dv_;
+  std::vector<double> rhsK_;  // K's right-hand side, kept for a direct solve after an iterative one failed
 };
 
 }  // namespace rheo

@@ -2,6 +2,7 @@
 
 #include "core/coupled_dynamics.h"
 #include "core/format_number.h"
+#include "core/reduced_newton_solver.h"
 #include "core/shaping_recorder.h"
 #include "core/stiff_integrator.h"
 
@@ -220,6 +221,7 @@ ShapingEngine::ShapingEngine(const Scenario& sc, SetupMode mode, const EngineChe
   options.relTol = is.relTol;
   options.maxStep = is.maxStep;
   options.secondOrderSize = checks.wholeNewton ? 0 : 2 * mesh_.nodeCount();  // reduced: 2N unknowns
+  options.multigridFromUnknowns = checks.directK ? 0 : ReducedNewtonSolver::kMultigridFromUnknowns;
   // One absolute tolerance for the whole state: positions and internal states in m, velocities in m/s
   // (the same number per second, docs/scenario-format.md).
   options.absTol = Eigen::VectorXd::Constant(dynamics->size(), is.absTolPosition);

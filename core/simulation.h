@@ -49,6 +49,7 @@ enum class SetupMode { Run, Batch, Preview };
 struct EngineChecks {
   bool exactSamples = false;  // every sample evaluated exactly: no fits of long steps (core/step_fit.h)
   bool wholeNewton = false;   // KLU on the whole Newton system instead of the reduced one
+  bool directK = false;       // the reduced system by LU on every mesh, not by multigrid on large ones
 };
 
 /// The current state in a form for drawing and checking.

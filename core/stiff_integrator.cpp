@@ -59,8 +59,7 @@ struct StiffIntegrator::Impl {
   static int reducedSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     auto* self = static_cast<Impl*>(S->content);
     N_VScale(1.0, b, x);
-    self->reduced->solve(N_VGetArrayPointer(x));
-    return 0;
+    return self->reduced->solve(N_VGetArrayPointer(x)) ? 0 : 1;  // 1: CVODE retries with a smaller step
   }
   static int reducedFree(SUNLinearSolver S) {
     S->content = nullptr;
@@ -131,7 +130,11 @@ StiffIntegrator::StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian 
   im.J.makeCompressed();
   im.A = SUNSparseMatrix(n, n, std::max<sunindextype>(1, im.J.nonZeros()), CSC_MAT, im.ctx);
   if (options.secondOrderSize > 0) {
-    im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize, options.splitLargeK);
+    // The positions' initial values are the rest points of the multigrid's rigid motions.
+    std::vector<double> points;
+    if (options.multigridFromUnknowns > 0) points.assign(y0.data(), y0.data() + options.secondOrderSize);
+    im.reduced = std::make_unique<ReducedNewtonSolver>(options.secondOrderSize, options.splitLargeK,
+                                                       std::move(points), options.multigridFromUnknowns);
     im.LS = SUNLinSolNewEmpty(im.ctx);
     im.LS->content = &im;
     im.LS->ops->gettype = &Impl::reducedType;
@@ -333,10 +336,16 @@ std::string StiffIntegrator::statistics() const {
   CVodeGetNumLinSolvSetups(impl_->mem, &setups);
   CVodeGetLastOrder(impl_->mem, &order);
   CVodeGetLastStep(impl_->mem, &h);
-  return "steps " + std::to_string(steps) + ", error-test failures " + std::to_string(errFails) +
-         ", convergence failures " + std::to_string(convFails) + ", Newton iterations " +
-         std::to_string(newton) + ", setups " + std::to_string(setups) + ", last order " +
-         std::to_string(order) + ", last step " + std::to_string(h) + " s";
+  std::string line = "steps " + std::to_string(steps) + ", error-test failures " + std::to_string(errFails) +
+                     ", convergence failures " + std::to_string(convFails) + ", Newton iterations " +
+                     std::to_string(newton) + ", setups " + std::to_string(setups) + ", last order " +
+                     std::to_string(order) + ", last step " + std::to_string(h) + " s";
+  if (impl_->reduced && impl_->reduced->multigridCounts().solves > 0) {
+    const ReducedNewtonSolver::MultigridCounts& c = impl_->reduced->multigridCounts();
+    line += ", multigrid solves " + std::to_string(c.solves) + " (" + std::to_string(c.iterations) +
+            " GMRES iterations, " + std::to_string(c.fallbacks) + " by LU after all)";
+  }
+  return line;
 }
 
 long StiffIntegrator::jacobianEvaluations() const {

@@ -39,6 +39,10 @@ public:
     /// With the reduced solve: factor a large K as two halves on two threads (core/split_lu.h); false
     /// for comparisons.
     bool splitLargeK = true;
+    /// With the reduced solve, when x holds planar points (x0 y0 x1 y1 ...): a K of at least this many
+    /// unknowns is solved by multigrid-preconditioned GMRES (core/aggregation_multigrid.h), the rigid
+    /// motions taken about y0's points; 0: always by LU.
+    int multigridFromUnknowns = 0;
   };
 
   StiffIntegrator(const Vector& y0, double t0, Rhs rhs, Jacobian jacobian, const Options& options);

@@ -288,6 +288,120 @@ private slots:
     QVERIFY2(worst < 1e-9, qPrintable(QString("positions differ by %1 m").arg(worst)));
   }
 
+  // On large meshes K is solved by GMRES with a multigrid V-cycle (core/aggregation_multigrid.h). To a tight
+  // tolerance it must give the LU's solution of the whole system; at the engines' tolerance it must get
+  // there in a few iterations on every setup, without falling back to the LU.
+  void multigridSolvesTheWholeSystem_data() { splitAndWholeReducedSolvesAgree_data(); }
+  void multigridSolvesTheWholeSystem() {
+    QFETCH(bool, robust);
+    const CoupledDynamics dyn(makeModel(24, robust, robust, 26));  // 2 107 nodes, 4 214 velocities
+    SparseMatrix J;
+    QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
+    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
+                                             J.innerIndexPtr(), J.valuePtr());
+    const int n = 2 * dyn.nodeCount();
+    const Eigen::VectorXd rest = dyn.restState();
+    const std::vector<double> points(rest.data(), rest.data() + n);
+    ReducedNewtonSolver tight(n, true, points, 1), usual(n, true, points, 1), direct(n);
+    tight.setMultigridLimits(1e-11, 60);
+    QVERIFY(tight.setJacobian(map) && usual.setJacobian(map) && direct.setJacobian(map));
+    std::mt19937 rng(7);
+    std::normal_distribution<double> g;
+    long solves = 0;
+    for (double gamma : {1e-6, 1e-4, 3e-3, 5e-3}) {
+      QVERIFY(tight.factor(gamma) && usual.factor(gamma) && direct.factor(gamma));
+      QVERIFY(tight.iteratesK() && usual.iteratesK() && !direct.iteratesK());
+      Eigen::VectorXd r(dyn.size());
+      for (Eigen::Index k = 0; k < r.size(); ++k) r(k) = g(rng);
+      Eigen::VectorXd a = r, b = r, c = r;
+      QVERIFY(tight.solve(a.data()) && usual.solve(b.data()) && direct.solve(c.data()));
+      ++solves;
+      // K's residual at 1e-11 of its right-hand side (whose norm is up to 1e5 times r's): the LU's solution
+      // to 1e-9 (measured: up to 4.5e-11).
+      const double tightOff = (a - c).norm() / c.norm(), usualOff = (b - c).norm() / c.norm();
+      qInfo("gamma %g: %.2e off the LU, at the engines' tolerance %.2e (%ld iterations so far)", gamma,
+            tightOff, usualOff, usual.multigridCounts().iterations);
+      QVERIFY2(tightOff < 1e-9, qPrintable(QString("gamma %1: %2 off the LU").arg(gamma).arg(tightOff)));
+      // The engines' tolerance, 1e-3 of K's right-hand side: within a few per cent of the LU's solution
+      // (measured: up to 0.8 %), which CVODE's Newton iteration corrects like a stale Jacobian's error.
+      QVERIFY2(usualOff < 3e-2, qPrintable(QString("gamma %1: %2 off the LU").arg(gamma).arg(usualOff)));
+    }
+    QCOMPARE(usual.multigridCounts().solves, solves);
+    QCOMPARE(usual.multigridCounts().fallbacks, 0L);
+    // Measured: 16 iterations for the four solves with computed torque, 57 with the robust loop at this
+    // perturbed state (whose random velocities and stretches stiffen its high-gain rows; a Task 2 robust
+    // run on 9 919 nodes took 3.9 a solve over its first 0.3 s).
+    QVERIFY2(usual.multigridCounts().iterations <= (robust ? 16 : 6) * solves,
+             qPrintable(QString("%1 GMRES iterations for %2 solves")
+                            .arg(usual.multigridCounts().iterations)
+                            .arg(solves)));
+    QCOMPARE(tight.multigridCounts().fallbacks, 0L);
+  }
+
+  // A solve that does not reach its tolerance falls back to the LU for that setup: the same solution as
+  // the LU's, and the next setup tries the multigrid again.
+  void multigridFallsBackToTheLu() {
+    const CoupledDynamics dyn(makeModel(24, false, false, 26));
+    SparseMatrix J;
+    QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
+    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
+                                             J.innerIndexPtr(), J.valuePtr());
+    const int n = 2 * dyn.nodeCount();
+    const Eigen::VectorXd rest = dyn.restState();
+    const std::vector<double> points(rest.data(), rest.data() + n);
+    ReducedNewtonSolver failing(n, true, points, 1), direct(n);
+    failing.setMultigridLimits(1e-30, 1);  // never met
+    QVERIFY(failing.setJacobian(map) && direct.setJacobian(map));
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g;
+    for (double gamma : {1e-4, 3e-3}) {
+      QVERIFY(failing.factor(gamma) && direct.factor(gamma));
+      QVERIFY(failing.iteratesK());
+      for (int k = 0; k < 2; ++k) {  // the second solve of the setup goes to the LU directly
+        Eigen::VectorXd r(dyn.size());
+        for (Eigen::Index q = 0; q < r.size(); ++q) r(q) = g(rng);
+        Eigen::VectorXd a = r, b = r;
+        QVERIFY(failing.solve(a.data()) && direct.solve(b.data()));
+        QVERIFY(!failing.iteratesK());
+        QVERIFY2(
+            (a - b).cwiseAbs().maxCoeff() <= 1e-14 * b.cwiseAbs().maxCoeff(),
+            qPrintable(QString("gamma %1: %2 off the LU").arg(gamma).arg((a - b).cwiseAbs().maxCoeff())));
+      }
+    }
+    QCOMPARE(failing.multigridCounts().solves, 2L);
+    QCOMPARE(failing.multigridCounts().fallbacks, 2L);
+  }
+
+  // A CVODE run on a fine mesh with K by multigrid and by LU: the same trajectory to well within the
+  // integration tolerance, with no fall-back to the LU.
+  void multigridAndLuGiveTheSameRun() {
+    const CoupledDynamics dyn(makeModel(24, false, false, 26));  // 2 107 nodes
+    const auto run = [&dyn](int multigridFrom, std::string* statistics) {
+      StiffIntegrator::Options o;
+      o.relTol = 1e-5;
+      o.absTol = Eigen::VectorXd::Constant(dyn.size(), 1e-8);
+      o.secondOrderSize = 2 * dyn.nodeCount();
+      o.multigridFromUnknowns = multigridFrom;
+      StiffIntegrator integrator(
+          dyn.restState(), 0.0, [&dyn](double, const double* s, double* d) { return dyn.rhs(s, d); },
+          [&dyn](double, const double* s, SparseMatrix& J) { return dyn.jacobian(s, J); }, o);
+      if (!integrator.advanceTo(0.05)) qFatal("the run stopped");
+      *statistics = integrator.statistics();
+      return Eigen::VectorXd(integrator.state());
+    };
+    std::string iterated, factored;
+    const Eigen::VectorXd a = run(1, &iterated), b = run(0, &factored);
+    const double moved = (b - dyn.restState()).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
+    const double worst = (a - b).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
+    qInfo("multigrid: %s", iterated.c_str());
+    qInfo("LU: %s", factored.c_str());
+    QVERIFY2(moved > 1e-4, qPrintable(QString("nodes moved %1 m").arg(moved)));
+    QVERIFY2(worst < 1e-7, qPrintable(QString("positions differ by %1 m").arg(worst)));
+    QVERIFY(iterated.find("multigrid solves") != std::string::npos);
+    QVERIFY(iterated.find(", 0 by LU after all") != std::string::npos);
+    QVERIFY(factored.find("multigrid") == std::string::npos);
+  }
+
   // A matrix without the mechanical structure is refused, not solved wrongly.
   void reducedNewtonSolveRefusesOtherStructures() {
     const CoupledDynamics dyn(makeModel(6, false, false));
