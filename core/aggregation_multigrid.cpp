@@ -301,17 +301,26 @@ bool AggregationMultigrid::buildHierarchy() {
   for (int l = 0;; ++l) {
     Level& L = *levels_[l];
     const int bs = L.bs;
-    layoutSmoother(l);
     if (L.rows() <= kCoarsestUnknowns || l + 1 == kMaxLevels) break;
+    layoutSmoother(l);
     for (auto& list : neighbours) {
       std::sort(list.begin(), list.end());
       list.erase(std::unique(list.begin(), list.end()), list.end());
     }
-    std::vector<char> isolated(L.blocks);  // a row of its own block only: a held node
-    for (int i = 0; i < L.blocks; ++i) isolated[i] = neighbours[i].empty() ? 1 : 0;
-    for (auto& list : neighbours)
-      list.erase(std::remove_if(list.begin(), list.end(), [&](int j) { return isolated[j] != 0; }),
-                 list.end());
+    // Blocks in no aggregate, which only the smoother solves: a row of its own block only (a held node),
+    // and then a row that reaches only such blocks (a node among held ones).
+    std::vector<char> isolated(L.blocks, 0);
+    for (bool more = true; more;) {
+      more = false;
+      for (int i = 0; i < L.blocks; ++i)
+        if (!isolated[i] && neighbours[i].empty()) {
+          isolated[i] = 1;
+          more = true;
+        }
+      for (auto& list : neighbours)
+        list.erase(std::remove_if(list.begin(), list.end(), [&](int j) { return isolated[j] != 0; }),
+                   list.end());
+    }
     std::vector<int> aggregate(L.blocks, -1);
     std::vector<int> rootOf;  // each aggregate's first block
     for (int i = 0; i < L.blocks; ++i) {
@@ -567,8 +576,7 @@ bool AggregationMultigrid::computeLevel(int l) {
 }
 
 bool AggregationMultigrid::factorCoarsest() {
-  Level& L = *levels_.back();
-  if (!computeLevel(static_cast<int>(levels_.size()) - 1)) return false;
+  const Level& L = *levels_.back();  // its values are set; it needs no smoother
   Coarsest& c = *coarsest_;
   c.A = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>>(
       L.A.rows, L.A.cols, L.A.nonZeros(), L.A.start.data(), L.A.column.data(), L.A.value.data());
@@ -668,16 +676,16 @@ bool AggregationMultigrid::solve(double* b, double relTol, int maxIterations) {
     rhs_[2 * newOfNode_[i]] = b[2 * i];
     rhs_[2 * newOfNode_[i] + 1] = b[2 * i + 1];
   }
-  const int iterations = krylov_->gmres.solve(
+  const Gmres::Outcome outcome = krylov_->gmres.solve(
       n_, rhs_.data(), solution_.data(), relTol, maxIterations,
       [this](const double* in, double* out) { multiply(0, in, out); },
       [this](const double* in, double* out) { cycle(0, out, in); });
-  lastIterations_ = iterations < 0 ? maxIterations : iterations;
+  lastIterations_ = outcome.iterations;
   for (int i = 0; i < nodes; ++i) {
     b[2 * i] = solution_[2 * newOfNode_[i]];
     b[2 * i + 1] = solution_[2 * newOfNode_[i] + 1];
   }
-  return iterations >= 0;
+  return outcome.converged;
 }
 
 }  // namespace rheo

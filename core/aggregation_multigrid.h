@@ -41,10 +41,11 @@ public:
   AggregationMultigrid& operator=(const AggregationMultigrid&) = delete;
 
   /// Takes K's values (in the analysed CSC order). False when they are not finite, or a block of the
-  /// smoother or the coarsest matrix is singular: solve() may then not be called.
+  /// smoother or the coarsest matrix is singular: solve() may then not be called. The first call builds
+  /// the hierarchy, and its failure is for good (every later call returns false).
   bool setValues(const double* values);
   /// Solves K x = b in place to a residual of at most relTol |b| (2-norm) within maxIterations GMRES
-  /// iterations. False when it did not get there (b is then overwritten with the last iterate).
+  /// iterations. False when it did not get there (b is then overwritten, but not with a solution).
   bool solve(double* b, double relTol, int maxIterations);
   /// GMRES iterations of the last solve().
   int lastIterations() const { return lastIterations_; }

@@ -14,12 +14,16 @@ namespace rheo {
 
 class Gmres {
 public:
+  struct Outcome {
+    int iterations = 0;      // taken, over all restarts
+    bool converged = false;  // false: the limit was reached first, or the iteration broke down (a
+                             // singular A M^-1, or values not finite); x is then no solution
+  };
   /// x = A^-1 b from x = 0, until |b - A x| <= relTol |b| (2-norm), within maxIterations (in all, over
   /// the restarts). multiply(in, out): out = A in; precondition(in, out): out = M^-1 in (n values each).
-  /// Returns the iterations taken, or -1 when the limit was reached first (x then holds the last iterate).
   template <class Multiply, class Precondition>
-  int solve(int n, const double* b, double* x, double relTol, int maxIterations, Multiply&& multiply,
-            Precondition&& precondition) {
+  Outcome solve(int n, const double* b, double* x, double relTol, int maxIterations, Multiply&& multiply,
+                Precondition&& precondition) {
     using Vector = Eigen::Map<Eigen::VectorXd>;
     const int m = maxIterations;
     if (basis_.size() < static_cast<size_t>(n) * (m + 1)) {
@@ -37,7 +41,7 @@ public:
     Vector xv(x, n);
     xv.setZero();
     const double bNorm = bv.norm();
-    if (!(bNorm > 0.0)) return bNorm == 0.0 ? 0 : -1;  // b = 0: x = 0; NaN: no solution
+    if (!(bNorm > 0.0)) return {0, bNorm == 0.0};  // b = 0: x = 0; NaN: no solution
     const double target = relTol * bNorm;
     residual_ = bv;
     double residualNorm = bNorm;
@@ -65,7 +69,7 @@ public:
           h_(j, k) = t;
         }
         const double d = std::hypot(h_(k, k), h_(k + 1, k));
-        if (!(d > 0.0)) return -1;  // A M^-1 is singular on this space (or not finite)
+        if (!(d > 0.0)) return {total + k + 1, false};  // A M^-1 singular on this space, or not finite
         cs_[k] = h_(k, k) / d;
         sn_[k] = h_(k + 1, k) / d;
         h_(k, k) = d;
@@ -81,10 +85,10 @@ public:
       multiply(x, residual_.data());  // the true residual
       residual_ = bv - residual_;
       residualNorm = residual_.norm();
-      if (!std::isfinite(residualNorm)) return -1;
-      if (residualNorm <= target) return total;
+      if (!std::isfinite(residualNorm)) return {total, false};
+      if (residualNorm <= target) return {total, true};
     }
-    return -1;
+    return {total, false};
   }
 
 private:

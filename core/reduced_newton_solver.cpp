@@ -279,6 +279,7 @@ bool ReducedNewtonSolver::analyseWholeK() {
 // K d_v = dv_ in place: by the multigrid after its setup, by the LU otherwise, and by the LU after all when
 // the iteration does not converge. False when that LU is singular.
 bool ReducedNewtonSolver::solveK() {
+  if (!factored_) return false;  // the last setup, or the fall-back's LU, failed
   if (multigridSet_) {
     rhsK_.assign(dv_.begin(), dv_.end());
     const bool converged = multigrid_->solve(dv_.data(), multigridTolerance_, multigridIterations_);
@@ -291,11 +292,11 @@ bool ReducedNewtonSolver::solveK() {
     if (!factored_) return false;
     dv_ = rhsK_;
   }
-  if (splitFactored_)
+  if (splitFactored_) {
     split_->solve(dv_.data());
-  else
-    klu_solve(klu_->symbolic, klu_->numeric, n_, 1, dv_.data(), &klu_->common);
-  return true;
+    return true;
+  }
+  return klu_solve(klu_->symbolic, klu_->numeric, n_, 1, dv_.data(), &klu_->common) != 0;
 }
 
 bool ReducedNewtonSolver::solve(double* r) {

@@ -48,7 +48,7 @@ public:
   bool solve(double* r);
   /// The last factorisation of K was of two halves (core/split_lu.h): a large mesh, the split sound.
   bool splitsK() const { return splitFactored_; }
-  /// The last setup was the multigrid's, not an LU.
+  /// The solves of the current setup iterate: it was the multigrid's, and no solve has fallen back to the LU.
   bool iteratesK() const { return multigridSet_; }
 
   /// The iterative solves so far: how many, their GMRES iterations, and the setups whose K was factored

@@ -59,7 +59,9 @@ struct StiffIntegrator::Impl {
   static int reducedSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     auto* self = static_cast<Impl*>(S->content);
     N_VScale(1.0, b, x);
-    return self->reduced->solve(N_VGetArrayPointer(x)) ? 0 : 1;  // 1: CVODE retries with a smaller step
+    // cvLsSolve takes only SUNDIALS' own recoverable codes as a failure (any other value as success);
+    // with this one CVODE retries with a new setup or a smaller step.
+    return self->reduced->solve(N_VGetArrayPointer(x)) ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
   }
   static int reducedFree(SUNLinearSolver S) {
     S->content = nullptr;

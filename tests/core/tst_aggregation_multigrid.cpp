@@ -4,7 +4,11 @@
 // diagonal only. Against a sparse LU, and its iterations against the mesh's size: a multigrid's
 // iterations stay about the same as the mesh is refined, a one-level method's grow with it.
 // These K are ill-conditioned: even the LU's solution leaves a residual of 1e-10 to 4e-9 |b| (91 to
-// 9 919 nodes), so the tolerances asked for here stay well above that.
+// 9 919 nodes), so the tolerances asked for here stay well above that. The held rows make the residual
+// stay near |b| for the first 4-5 iterations: their values reach the free rows through couplings of
+// about a, so the free rows' residual falls below |b| only once their solution is right to about 1 / a
+// (2 such iterations at a = 1e3, 8 at 1e9, none without held nodes). After that it falls by 10 each
+// iteration on every mesh.
 #include "core/aggregation_multigrid.h"
 #include "core/mesh.h"
 #include "core/shape.h"
@@ -30,8 +34,9 @@ struct System {
   std::vector<double> points;
 };
 
-// rings rings of 6 k nodes (1 + 3 rings (rings + 1) nodes); `held` boundary nodes keep their diagonal only.
-System makeSystem(int rings, int held, double a = 1e6) {
+// rings rings of 6 k nodes (1 + 3 rings (rings + 1) nodes); `held` boundary nodes, and the nodes of
+// `alsoHeld`, keep their diagonal only. As in the engine's K, their rows keep the mesh's pattern, with zeros.
+System makeSystem(int rings, int held, double a = 1e6, const std::vector<int>& alsoHeld = {}) {
   MeshSpec spec;
   spec.ringNodes.clear();
   for (int k = 1; k < rings; ++k) spec.ringNodes.push_back(6 * k);
@@ -42,6 +47,7 @@ System makeSystem(int rings, int held, double a = 1e6) {
   std::vector<char> isHeld(mesh.nodeCount(), 0);
   const int nb = static_cast<int>(mesh.boundary.size());
   for (int c = 0; c < held; ++c) isHeld[mesh.boundary[c * nb / held]] = 1;
+  for (int i : alsoHeld) isHeld[i] = 1;
   std::vector<Eigen::Triplet<double>> t;
   for (int k = 0; k < s.n; ++k) t.emplace_back(k, k, 1.0);
   for (const auto& e : mesh.elements) {
@@ -51,10 +57,9 @@ System makeSystem(int rings, int held, double a = 1e6) {
     for (int p = 0; p < 2; ++p)
       for (int q = 0; q < 2; ++q) {
         const int i = e[p], j = e[q];
-        if (isHeld[i]) continue;
         for (int r = 0; r < 2; ++r)
           for (int c = 0; c < 2; ++c)
-            t.emplace_back(2 * i + r, 2 * j + c, (p == q ? 1.0 : -1.0) * block(r, c));
+            t.emplace_back(2 * i + r, 2 * j + c, isHeld[i] ? 0.0 : (p == q ? 1.0 : -1.0) * block(r, c));
       }
   }
   s.K.resize(s.n, s.n);
@@ -124,7 +129,8 @@ private slots:
   }
 
   // The halves run on two threads; the sweeps read the other half's values from before each sweep, so
-  // the same system gives the same bits every time.
+  // the same system gives the same bits every time. (On a machine with one usable core the halves run one
+  // after the other, and this checks only that a setup and a solve repeat exactly.)
   void repeatedSolvesGiveTheSameBits() {
     const System s = makeSystem(26, 24);
     auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
@@ -156,6 +162,25 @@ private slots:
       QVERIFY(mg->solve(x.data(), 1e-6, 60));
       QVERIFY((K * x - b).norm() <= 1e-6 * b.norm());
     }
+  }
+
+  // A free node whose neighbours are all held is in no aggregate: the smoother solves its row exactly.
+  void aNodeAmongHeldNodesIsSmoothedAlone() {
+    // Node 0 is the centre; its six neighbours are the first ring's nodes, 1 to 6.
+    const System s = makeSystem(26, 36, 1e6, {1, 2, 3, 4, 5, 6});
+    std::vector<int> nodesOfColumn0;
+    for (int q = s.columnStart[0]; q < s.columnStart[1]; ++q) nodesOfColumn0.push_back(s.rows[q] / 2);
+    nodesOfColumn0.erase(std::unique(nodesOfColumn0.begin(), nodesOfColumn0.end()), nodesOfColumn0.end());
+    QCOMPARE(nodesOfColumn0, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
+    QVERIFY(mg);
+    QVERIFY(mg->setValues(s.K.valuePtr()));
+    QVERIFY(mg->levelSizes().size() >= 3);
+    const Eigen::VectorXd b = randomVector(s.n, 7);
+    Eigen::VectorXd x = b;
+    QVERIFY(mg->solve(x.data(), 1e-6, 30));
+    QVERIFY((s.K * x - b).norm() <= 1e-6 * b.norm());
+    QVERIFY2(mg->lastIterations() <= 16, qPrintable(QString::number(mg->lastIterations())));
   }
 
   // Too small to coarsen: the coarsest LU alone, exact in one iteration.
@@ -196,8 +221,13 @@ private slots:
     // Iterations that cannot reach the tolerance report it.
     QVERIFY(mg->setValues(s.K.valuePtr()));
     Eigen::VectorXd x = randomVector(s.n, 6);
+    const Eigen::VectorXd b = x;
     QVERIFY(!mg->solve(x.data(), 1e-30, 3));
     QCOMPARE(mg->lastIterations(), 3);
+    // x holds the third iterate: GMRES's residual never rises above x = 0's (x = b would leave about
+    // 1e7 |b|). It is still near |b| here: see the top of this file.
+    const double left = (s.K * x - b).norm() / b.norm();
+    QVERIFY2(left <= 1.0 && x.norm() > 0.0, qPrintable(QString::number(left)));
   }
 };
 
