@@ -16,6 +16,7 @@
 #include <QtTest>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -62,6 +63,24 @@ Eigen::VectorXd perturbedState(const CoupledDynamics& dyn, unsigned seed) {
   for (int k = dyn.velocityOffset(); k < dyn.stretchOffset(); ++k) y(k) = 0.05 * u(rng);
   for (int k = dyn.stretchOffset(); k < dyn.size(); ++k) y(k) = 2e-4 * u(rng);
   return y;
+}
+
+// The state after 0.05 s of a CVODE run of dyn with the reduced solve, the options set by `configure`
+// (the fine-mesh comparisons of its solvers); the run's statistics into `statistics` when given.
+Eigen::VectorXd runBriefly(const CoupledDynamics& dyn,
+                           const std::function<void(StiffIntegrator::Options&)>& configure,
+                           std::string* statistics = nullptr) {
+  StiffIntegrator::Options o;
+  o.relTol = 1e-5;
+  o.absTol = Eigen::VectorXd::Constant(dyn.size(), 1e-8);
+  o.secondOrderSize = 2 * dyn.nodeCount();
+  configure(o);
+  StiffIntegrator integrator(
+      dyn.restState(), 0.0, [&dyn](double, const double* s, double* d) { return dyn.rhs(s, d); },
+      [&dyn](double, const double* s, SparseMatrix& J) { return dyn.jacobian(s, J); }, o);
+  if (!integrator.advanceTo(0.05)) qFatal("the run stopped");
+  if (statistics) *statistics = integrator.statistics();
+  return integrator.state();
 }
 
 }  // namespace
@@ -269,19 +288,8 @@ private slots:
   // A CVODE run on a fine mesh with K split and whole: the same trajectory up to rounding.
   void splitAndWholeGiveTheSameRun() {
     const CoupledDynamics dyn(makeModel(24, false, false, 26));  // 2 107 nodes
-    const auto run = [&dyn](bool split) {
-      StiffIntegrator::Options o;
-      o.relTol = 1e-5;
-      o.absTol = Eigen::VectorXd::Constant(dyn.size(), 1e-8);
-      o.secondOrderSize = 2 * dyn.nodeCount();
-      o.splitLargeK = split;
-      StiffIntegrator integrator(
-          dyn.restState(), 0.0, [&dyn](double, const double* s, double* d) { return dyn.rhs(s, d); },
-          [&dyn](double, const double* s, SparseMatrix& J) { return dyn.jacobian(s, J); }, o);
-      if (!integrator.advanceTo(0.05)) qFatal("the run stopped");
-      return Eigen::VectorXd(integrator.state());
-    };
-    const Eigen::VectorXd a = run(true), b = run(false);
+    const Eigen::VectorXd a = runBriefly(dyn, [](StiffIntegrator::Options& o) { o.splitLargeK = true; });
+    const Eigen::VectorXd b = runBriefly(dyn, [](StiffIntegrator::Options& o) { o.splitLargeK = false; });
     const double moved = (b - dyn.restState()).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
     const double worst = (a - b).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
     QVERIFY2(moved > 1e-4, qPrintable(QString("nodes moved %1 m").arg(moved)));  // the run did something
@@ -376,21 +384,11 @@ private slots:
   // integration tolerance, with no fall-back to the LU.
   void multigridAndLuGiveTheSameRun() {
     const CoupledDynamics dyn(makeModel(24, false, false, 26));  // 2 107 nodes
-    const auto run = [&dyn](int multigridFrom, std::string* statistics) {
-      StiffIntegrator::Options o;
-      o.relTol = 1e-5;
-      o.absTol = Eigen::VectorXd::Constant(dyn.size(), 1e-8);
-      o.secondOrderSize = 2 * dyn.nodeCount();
-      o.multigridFromUnknowns = multigridFrom;
-      StiffIntegrator integrator(
-          dyn.restState(), 0.0, [&dyn](double, const double* s, double* d) { return dyn.rhs(s, d); },
-          [&dyn](double, const double* s, SparseMatrix& J) { return dyn.jacobian(s, J); }, o);
-      if (!integrator.advanceTo(0.05)) qFatal("the run stopped");
-      *statistics = integrator.statistics();
-      return Eigen::VectorXd(integrator.state());
-    };
     std::string iterated, factored;
-    const Eigen::VectorXd a = run(1, &iterated), b = run(0, &factored);
+    const Eigen::VectorXd a = runBriefly(
+        dyn, [](StiffIntegrator::Options& o) { o.multigridFromUnknowns = 1; }, &iterated);
+    const Eigen::VectorXd b = runBriefly(
+        dyn, [](StiffIntegrator::Options& o) { o.multigridFromUnknowns = 0; }, &factored);
     const double moved = (b - dyn.restState()).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
     const double worst = (a - b).head(2 * dyn.nodeCount()).cwiseAbs().maxCoeff();
     qInfo("multigrid: %s", iterated.c_str());
