@@ -65,6 +65,12 @@ Eigen::VectorXd perturbedState(const CoupledDynamics& dyn, unsigned seed) {
   return y;
 }
 
+// The nodes' rest positions, x0 y0 x1 y1 ... (m): the multigrid's rigid motions are taken about them.
+std::vector<double> restPoints(const CoupledDynamics& dyn) {
+  const Eigen::VectorXd rest = dyn.restState();
+  return std::vector<double>(rest.data(), rest.data() + 2 * dyn.nodeCount());
+}
+
 // The state after 0.05 s of a CVODE run of dyn with the reduced solve, the options set by `configure`
 // (the fine-mesh comparisons of its solvers); the run's statistics into `statistics` when given.
 Eigen::VectorXd runBriefly(const CoupledDynamics& dyn,
@@ -308,8 +314,7 @@ private slots:
     const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
                                              J.innerIndexPtr(), J.valuePtr());
     const int n = 2 * dyn.nodeCount();
-    const Eigen::VectorXd rest = dyn.restState();
-    const std::vector<double> points(rest.data(), rest.data() + n);
+    const std::vector<double> points = restPoints(dyn);
     ReducedNewtonSolver tight(n, true, points, 1), usual(n, true, points, 1), direct(n);
     tight.setMultigridLimits(1e-11, 60);
     QVERIFY(tight.setJacobian(map) && usual.setJacobian(map) && direct.setJacobian(map));
@@ -355,8 +360,7 @@ private slots:
     const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
                                              J.innerIndexPtr(), J.valuePtr());
     const int n = 2 * dyn.nodeCount();
-    const Eigen::VectorXd rest = dyn.restState();
-    const std::vector<double> points(rest.data(), rest.data() + n);
+    const std::vector<double> points = restPoints(dyn);
     ReducedNewtonSolver failing(n, true, points, 1), direct(n);
     failing.setMultigridLimits(1e-30, 1);  // never met
     QVERIFY(failing.setJacobian(map) && direct.setJacobian(map));
