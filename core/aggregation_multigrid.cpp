@@ -494,7 +494,8 @@ void AggregationMultigrid::layoutSmoother(int l) {
     if (crosses[c]) L.crossing.push_back(c);
 }
 
-// Level l's smoother from its values, and, when it is not the coarsest, the next level's matrix.
+// Level l's smoother from its values, and the next level's matrix (l is not the coarsest, which has no
+// smoother: its LU solves it).
 bool AggregationMultigrid::computeLevel(int l) {
   Level& L = *levels_[l];
   const int bs = L.bs, n = L.rows();
@@ -516,7 +517,6 @@ bool AggregationMultigrid::computeLevel(int l) {
       for (int c = 0; c < bs; ++c)
         L.blockInverse[static_cast<size_t>(i) * bs * bs + r * bs + c] = inverse(r, c);
   }
-  if (l + 1 == static_cast<int>(levels_.size())) return true;
 
   // rho(D^-1 A) by power iteration from a fixed start.
   std::vector<double>& u = L.x;
