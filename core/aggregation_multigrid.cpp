@@ -119,6 +119,17 @@ std::vector<int> breadthFirst(const std::vector<std::vector<int>>& neighbours, i
   return order;
 }
 
+// out = m in (or out += m in), rows [0, split) on one thread and the rest on the other.
+void rowsTimes(TwoThreads& threads, const Csr& m, int split, const double* in, double* out, bool add) {
+  threads.run([&](int half) {
+    for (int r = half == 0 ? 0 : split; r < (half == 0 ? split : m.rows); ++r) {
+      double sum = 0.0;
+      for (int q = m.start[r]; q < m.start[r + 1]; ++q) sum += m.value[q] * in[m.column[q]];
+      out[r] = add ? out[r] + sum : sum;
+    }
+  });
+}
+
 bool allFinite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
@@ -243,7 +254,6 @@ std::unique_ptr<AggregationMultigrid> AggregationMultigrid::analyse(int n,
   double radius = 0.0;
   for (int i = 0; i < nodes; ++i)
     radius = std::max(radius, std::hypot(points[2 * i] - cx, points[2 * i + 1] - cy));
-  if (!(radius > 0.0)) return nullptr;
   level->rigid.assign(static_cast<size_t>(n) * kRigidModes, 0.0);
   for (int i = 0; i < nodes; ++i) {
     double* x = &level->rigid[static_cast<size_t>(2 * mg->newOfNode_[i]) * kRigidModes];
@@ -450,9 +460,8 @@ bool AggregationMultigrid::buildHierarchy() {
     coarse->A = productPattern(L.R, L.ap);
     coarse->allocate();
     levels_.push_back(std::move(coarse));
-    const int width = std::max({L.rows(), T.cols});
-    for (auto& w : krylov_->where)
-      if (static_cast<int>(w.size()) < width) w.assign(width, -1);
+    for (auto& w : krylov_->where)  // the three products' right factors have T's columns
+      if (static_cast<int>(w.size()) < T.cols) w.assign(T.cols, -1);
     if (!computeLevel(l)) return false;
   }
   return factorCoarsest();  // alone for a small K
@@ -589,15 +598,8 @@ bool AggregationMultigrid::factorCoarsest() {
 }
 
 void AggregationMultigrid::multiply(int l, const double* x, double* y) {
-  const Csr& A = levels_[l]->A;
   const Level& L = *levels_[l];
-  threads_->run([&](int half) {
-    for (int r = L.bs * L.firstBlock(half); r < L.bs * L.endBlock(half); ++r) {
-      double sum = 0.0;
-      for (int q = A.start[r]; q < A.start[r + 1]; ++q) sum += A.value[q] * x[A.column[q]];
-      y[r] = sum;
-    }
-  });
+  rowsTimes(*threads_, L.A, L.bs * L.split, x, y, false);
 }
 
 namespace {
@@ -655,18 +657,9 @@ void AggregationMultigrid::cycle(int l, double* x, const double* b) {
   Level& C = *levels_[l + 1];
   multiply(l, x, L.r.data());
   for (int k = 0; k < n; ++k) L.r[k] = b[k] - L.r[k];
-  const auto rowsTimes = [this](const Csr& m, const Level& halves, const double* in, double* out, bool add) {
-    threads_->run([&](int half) {
-      for (int r = halves.bs * halves.firstBlock(half); r < halves.bs * halves.endBlock(half); ++r) {
-        double sum = 0.0;
-        for (int q = m.start[r]; q < m.start[r + 1]; ++q) sum += m.value[q] * in[m.column[q]];
-        out[r] = add ? out[r] + sum : sum;
-      }
-    });
-  };
-  rowsTimes(L.R, C, L.r.data(), C.b.data(), false);
+  rowsTimes(*threads_, L.R, C.bs * C.split, L.r.data(), C.b.data(), false);
   cycle(l + 1, C.x.data(), C.b.data());
-  rowsTimes(L.P, L, C.x.data(), x, true);
+  rowsTimes(*threads_, L.P, L.bs * L.split, C.x.data(), x, true);
   for (int s = 0; s < kSweeps; ++s) smooth(l, x, b, false);
 }
 

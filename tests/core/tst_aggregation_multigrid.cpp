@@ -18,6 +18,7 @@
 #include <QtTest>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -74,6 +75,12 @@ System makeSystem(int rings, int held, double a = 1e6, const std::vector<int>& a
   return s;
 }
 
+// The multigrid of s, analysed and set to s's values; null when either failed.
+std::unique_ptr<AggregationMultigrid> multigridFor(const System& s) {
+  auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
+  return mg && mg->setValues(s.K.valuePtr()) ? std::move(mg) : nullptr;
+}
+
 Eigen::VectorXd randomVector(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
@@ -90,9 +97,8 @@ private slots:
   // To a tight tolerance, the LU's solution; the residual it reaches is the true one.
   void solvesToTheLusSolution() {
     const System s = makeSystem(17, 36);  // 919 nodes
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
+    auto mg = multigridFor(s);
     QVERIFY(mg);
-    QVERIFY(mg->setValues(s.K.valuePtr()));
     QVERIFY(mg->levelSizes().size() >= 2);
     const Eigen::VectorXd b = randomVector(s.n, 1);
     Eigen::VectorXd x = b;
@@ -114,9 +120,8 @@ private slots:
     std::vector<int> iterations;
     for (int rings : {10, 26, 57}) {  // 331, 2 107 and 9 919 nodes
       const System s = makeSystem(rings, 36);
-      auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
+      auto mg = multigridFor(s);
       QVERIFY(mg);
-      QVERIFY(mg->setValues(s.K.valuePtr()));
       Eigen::VectorXd x = randomVector(s.n, 2);
       QVERIFY(mg->solve(x.data(), 1e-6, 60));
       iterations.push_back(mg->lastIterations());
@@ -133,8 +138,8 @@ private slots:
   // after the other, and this checks only that a setup and a solve repeat exactly.)
   void repeatedSolvesGiveTheSameBits() {
     const System s = makeSystem(26, 24);
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
-    QVERIFY(mg && mg->setValues(s.K.valuePtr()));
+    auto mg = multigridFor(s);
+    QVERIFY(mg);
     const Eigen::VectorXd b = randomVector(s.n, 3);
     Eigen::VectorXd first = b;
     QVERIFY(mg->solve(first.data(), 1e-6, 30));
@@ -149,8 +154,8 @@ private slots:
   // New values on the same pattern (a new gamma): the hierarchy is kept and recomputed.
   void followsNewValues() {
     System s = makeSystem(26, 36);
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
-    QVERIFY(mg && mg->setValues(s.K.valuePtr()));
+    auto mg = multigridFor(s);
+    QVERIFY(mg);
     for (double scale : {10.0, 0.01}) {
       Sparse K = s.K;
       for (int j = 0; j < s.n; ++j)
@@ -172,9 +177,8 @@ private slots:
     for (int q = s.columnStart[0]; q < s.columnStart[1]; ++q) nodesOfColumn0.push_back(s.rows[q] / 2);
     nodesOfColumn0.erase(std::unique(nodesOfColumn0.begin(), nodesOfColumn0.end()), nodesOfColumn0.end());
     QCOMPARE(nodesOfColumn0, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
+    auto mg = multigridFor(s);
     QVERIFY(mg);
-    QVERIFY(mg->setValues(s.K.valuePtr()));
     QVERIFY(mg->levelSizes().size() >= 3);
     const Eigen::VectorXd b = randomVector(s.n, 7);
     Eigen::VectorXd x = b;
@@ -186,8 +190,8 @@ private slots:
   // Too small to coarsen: the coarsest LU alone, exact in one iteration.
   void aSmallSystemIsSolvedByItsLu() {
     const System s = makeSystem(5, 6);  // 91 nodes, 182 unknowns
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
-    QVERIFY(mg && mg->setValues(s.K.valuePtr()));
+    auto mg = multigridFor(s);
+    QVERIFY(mg);
     QCOMPARE(mg->levelSizes().size(), size_t(1));
     const Eigen::VectorXd b = randomVector(s.n, 5);
     Eigen::VectorXd x = b;
@@ -207,8 +211,8 @@ private slots:
     QVERIFY(!AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, badPoints));
     QVERIFY(!AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, std::vector<double>(s.n, 0.01)));
 
-    auto mg = AggregationMultigrid::analyse(s.n, s.columnStart, s.rows, s.points);
-    QVERIFY(mg && mg->setValues(s.K.valuePtr()));
+    auto mg = multigridFor(s);
+    QVERIFY(mg);
     std::vector<double> values(s.K.valuePtr(), s.K.valuePtr() + s.K.nonZeros());
     values[11] = std::numeric_limits<double>::infinity();
     QVERIFY(!mg->setValues(values.data()));

@@ -65,6 +65,11 @@ Eigen::VectorXd perturbedState(const CoupledDynamics& dyn, unsigned seed) {
   return y;
 }
 
+// J as the reduced solver takes it (J compressed; the map views J's arrays).
+Eigen::Map<const SparseMatrix> mapped(const SparseMatrix& J) {
+  return {J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(), J.innerIndexPtr(), J.valuePtr()};
+}
+
 // The nodes' rest positions, x0 y0 x1 y1 ... (m): the multigrid's rigid motions are taken about them.
 std::vector<double> restPoints(const CoupledDynamics& dyn) {
   const Eigen::VectorXd rest = dyn.restState();
@@ -221,10 +226,7 @@ private slots:
         {1e-6, &J}, {3e-3, &J}, {5e-3, &J}, {4e-3, &J2}, {1e-4, &J2}, {1e-4, &J2}, {1e-4, &J}};
     const SparseMatrix* last = nullptr;
     for (const auto& [gamma, jacobian] : setups) {
-      if (jacobian != last)
-        QVERIFY(solver.setJacobian(Eigen::Map<const SparseMatrix>(
-            jacobian->rows(), jacobian->cols(), jacobian->nonZeros(), jacobian->outerIndexPtr(),
-            jacobian->innerIndexPtr(), jacobian->valuePtr())));
+      if (jacobian != last) QVERIFY(solver.setJacobian(mapped(*jacobian)));
       last = jacobian;
       QVERIFY(solver.factor(gamma));
       SparseMatrix I(dyn.size(), dyn.size());
@@ -261,8 +263,7 @@ private slots:
     QCOMPARE(dyn.nodeCount(), 2107);
     SparseMatrix J;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
-    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
-                                             J.innerIndexPtr(), J.valuePtr());
+    const Eigen::Map<const SparseMatrix> map = mapped(J);
     ReducedNewtonSolver split(2 * dyn.nodeCount()), whole(2 * dyn.nodeCount(), false);
     QVERIFY(split.setJacobian(map) && whole.setJacobian(map));
     std::mt19937 rng(7);
@@ -311,8 +312,7 @@ private slots:
     const CoupledDynamics dyn(makeModel(24, robust, robust, 26));  // 2 107 nodes, 4 214 velocities
     SparseMatrix J;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
-    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
-                                             J.innerIndexPtr(), J.valuePtr());
+    const Eigen::Map<const SparseMatrix> map = mapped(J);
     const int n = 2 * dyn.nodeCount();
     const std::vector<double> points = restPoints(dyn);
     ReducedNewtonSolver tight(n, true, points, 1), usual(n, true, points, 1), direct(n);
@@ -357,8 +357,7 @@ private slots:
     const CoupledDynamics dyn(makeModel(24, false, false, 26));
     SparseMatrix J;
     QCOMPARE(dyn.jacobian(perturbedState(dyn, 3).data(), J), 0);
-    const Eigen::Map<const SparseMatrix> map(J.rows(), J.cols(), J.nonZeros(), J.outerIndexPtr(),
-                                             J.innerIndexPtr(), J.valuePtr());
+    const Eigen::Map<const SparseMatrix> map = mapped(J);
     const int n = 2 * dyn.nodeCount();
     const std::vector<double> points = restPoints(dyn);
     ReducedNewtonSolver failing(n, true, points, 1), direct(n);
@@ -412,8 +411,7 @@ private slots:
     const auto refused = [&dyn](SparseMatrix A) {
       A.makeCompressed();
       ReducedNewtonSolver solver(2 * dyn.nodeCount());
-      return !solver.setJacobian(Eigen::Map<const SparseMatrix>(
-          A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr()));
+      return !solver.setJacobian(mapped(A));
     };
     QVERIFY(!refused(J));
     const int n = 2 * dyn.nodeCount(), s = 4 * dyn.nodeCount();
